@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(acs VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Uniaxial-pointing attitude controller (vector-motion model) and its plant simulator")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(AcsFlightFlags)
+
+# A bare-metal toolchain builds the core only; everything that needs an OS is left out
+# automatically (see toolchains/).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(ACS_HOSTED OFF)
+else()
+  set(ACS_HOSTED ON)
+endif()
+
+option(ACS_BUILD_TESTS "Build the GoogleTest suites" ${ACS_HOSTED})
+option(ACS_BUILD_SIM "Build the plant simulator (host tool)" ${ACS_HOSTED})
+option(ACS_BUILD_BENCH "Build the Google Benchmark programs" ${ACS_HOSTED})
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(src)
+if(ACS_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+if(ACS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,196 @@
+// The controller: the one entry point the ACS task calls each control cycle.
+//
+// Basilisk-style: a parameter struct, configure() that validates it whole before it is
+// activated (cFS-table style: a rejected set leaves the previous one in force), and step()
+// that computes. No heap, no exceptions, no OS; every input is validated and the output
+// torque is finite and within the per-axis limits for every input.
+//
+// Modes
+//   STANDBY    zero torque.
+//   STABILIZE  Theorem 1: point the body axis e_B at the guidance target.
+//   REORIENT   Theorem 2: fixed-time manoeuvre to q_B(t1), q̇_B(t1); after t1 hold q_B(t1)
+//              with Theorem 1.
+//   SAFE       rate damping M = −k_safe J ω_B^BI when the rate is known, else zero torque.
+//              Entered on command, or automatically after `invalid_steps_to_safe`
+//              consecutive steps whose inputs the active mode cannot use; left
+//              automatically after `valid_steps_to_recover` good steps (to the commanded
+//              mode; a manoeuvre whose t1 is still ahead is replanned from the current state,
+//              otherwise the controller holds q_B(t1)).
+#pragma once
+
+#include <cstdint>
+
+#include "acs/guidance.hpp"
+#include "acs/reorientation.hpp"
+#include "acs/stabilization.hpp"
+#include "acs/status.hpp"
+#include "acs/types.hpp"
+#include "acs/vector_model.hpp"
+
+namespace acs {
+
+enum class Mode : std::uint8_t { kStandby = 0, kStabilize = 1, kReorient = 2, kSafe = 3 };
+inline constexpr std::uint8_t kModeCount = 4;
+const char* to_string(Mode m) noexcept;
+
+enum class GuidanceKind : std::uint8_t { kInertialDirection = 0, kGroundStation = 1 };
+const char* to_string(GuidanceKind g) noexcept;
+
+struct GuidanceParams {
+  GuidanceKind kind = GuidanceKind::kGroundStation;
+  Vec3 q_I = Vec3::UnitX();             // inertial target direction (unit)
+  double station_lat_rad = 0.0;         // geodetic latitude, WGS84
+  double station_lon_rad = 0.0;
+  double station_height_m = 0.0;
+  EarthModel earth{};
+  double min_range_m = 1000.0;          // closer than this the line of sight is undefined
+};
+
+struct ControllerParams {
+  Mat3 J_B = Mat3::Identity();          // inertia tensor, kg·m², symmetric positive definite
+  Vec3 e_B = Vec3::UnitZ();             // the pointed body axis (unit)
+  PdGains stabilization{};              // Theorem 1 gains
+  PdGains tracking{};                   // Theorem 2 tracking gains (83)
+  Vec3 torque_limit_B_Nm = Vec3::Constant(1.0);  // per axis, > 0
+  double spin_damping_per_s = 0.0;      // damping of the spin about q_B; 0 = off (as the paper)
+  double safe_rate_gain_per_s = 0.05;   // SAFE: M = −k J ω
+  GuidanceParams guidance{};
+  PlannerLimits planner{};
+  bool use_measured_q_B = false;        // q_B from the direction sensor instead of Λ and guidance
+  double unit_renorm_tol = 1e-3;        // | ‖·‖−1 | renormalized up to this, rejected above
+  double max_rate_rad_s = 1.0;          // ‖ω_B^BI‖ accepted
+  double min_orbit_radius_m = 6.2e6;
+  double max_orbit_radius_m = 5.0e7;
+  double max_speed_m_s = 2.0e4;
+  double antipodal_cone_rad = 0.0872664625997165;  // 5°: escape target used within this cone
+  std::uint32_t invalid_steps_to_safe = 5;
+  std::uint32_t valid_steps_to_recover = 5;
+  Mode initial_mode = Mode::kStabilize;
+};
+
+// Result of validate(): the first bad field by name (a static string) and its status.
+struct ValidationResult {
+  Status status = Status::kOk;
+  const char* field = "";
+};
+
+// Validates the whole parameter set; nothing is changed.
+ValidationResult validate(const ControllerParams& p) noexcept;
+
+// One sensor sample, as the task hands it over. Validity flags come from the sensors.
+struct ControllerInputs {
+  std::int64_t t_ns = 0;                // sample time, ns since the mission epoch
+  Vec3 omega_BI_B = Vec3::Zero();       // rad/s
+  Quat lambda_IB = Quat::Identity();    // scalar first
+  Vec3 q_B_meas = Vec3::UnitX();        // measured target direction in B (unit)
+  Vec3 r_G_m = Vec3::Zero();            // navigation position, Greenwich frame
+  Vec3 v_G_m_s = Vec3::Zero();          // navigation velocity relative to G, in G
+  bool omega_valid = false;
+  bool attitude_valid = false;
+  bool q_B_valid = false;
+  bool nav_valid = false;
+};
+
+struct ControllerOutputs {
+  Vec3 torque_B_Nm = Vec3::Zero();      // M_u after limits: finite, |M_i| <= limit_i
+  Vec3 torque_unlimited_B_Nm = Vec3::Zero();
+  Mode mode = Mode::kStandby;
+  Status status = Status::kOk;
+  bool saturated = false;
+  bool pointing_valid = false;          // psi_rad, q_B, q_B_dot meaningful
+  double psi_rad = 0.0;                 // angle between q_B and the pointing goal (eq. 60)
+  Vec3 q_B = Vec3::Zero();
+  Vec3 q_B_dot = Vec3::Zero();
+  Vec3 mu_B = Vec3::Zero();
+  Vec3 u_B = Vec3::Zero();
+  bool plan_active = false;             // qhat_B meaningful
+  Vec3 qhat_B = Vec3::Zero();
+  double time_to_go_s = 0.0;            // REORIENT: t1 − t (0 after t1)
+  double range_m = 0.0;                 // ground station range
+};
+
+struct ControllerCounters {
+  std::uint64_t steps = 0;
+  std::uint64_t inputs_rejected = 0;    // steps whose inputs the active mode could not use
+  std::uint64_t saturated_steps = 0;
+  std::uint64_t safe_entries = 0;       // automatic SAFE entries
+  std::uint64_t recoveries = 0;
+  std::uint64_t plans_built = 0;
+  std::uint64_t plans_repaired = 0;
+  std::uint64_t plans_refused = 0;
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_rejected = 0;
+  std::uint64_t antipodal_escapes = 0;  // steps that used the escape target
+};
+
+class Controller {
+ public:
+  // Validates and activates a parameter set, and resets the controller state. On error the
+  // previous parameters stay in force and the status names the problem (see validate()).
+  ValidationResult configure(const ControllerParams& params) noexcept;
+
+  // One control cycle.
+  Status step(const ControllerInputs& in, ControllerOutputs& out) noexcept;
+
+  // Commands (validated now; REORIENT is planned at the next step from the state measured
+  // there, so t0 is that step's time). A rejected command changes nothing.
+  Status request_mode(Mode m) noexcept;  // STANDBY, STABILIZE or SAFE
+  Status request_reorient(double t1_s, const Vec3& q_B_t1, const Vec3& q_B_dot_t1) noexcept;
+  Status set_pointing_axis(const Vec3& e_B) noexcept;
+  Status set_inertial_target(const Vec3& q_I) noexcept;
+
+  Mode mode() const noexcept { return active_; }
+  Mode commanded_mode() const noexcept { return commanded_; }
+  const ControllerParams& params() const noexcept { return p_; }
+  const ControllerCounters& counters() const noexcept { return counters_; }
+  const ReorientationPlan& plan() const noexcept { return plan_; }
+  bool configured() const noexcept { return configured_; }
+  // Station position in G computed at configure() (m).
+  const Vec3& station_G_m() const noexcept { return s_G_; }
+
+ private:
+  struct Sanitized {
+    double t_s = 0.0;
+    Vec3 omega_BI_B = Vec3::Zero();
+    Quat lambda_IB = Quat::Identity();
+    Vec3 q_B_meas = Vec3::UnitX();
+    bool omega_ok = false;
+    bool attitude_ok = false;
+    bool q_B_ok = false;
+    bool nav_ok = false;
+    Status first_error = Status::kOk;
+  };
+
+  void sanitize(const ControllerInputs& in, Sanitized& s) noexcept;
+  Status pointing_state(const ControllerInputs& in, const Sanitized& s, VectorState& vs,
+                        double& range_m) const noexcept;
+  Status start_plan(double t_s, const VectorState& vs) noexcept;
+  Vec3 safe_torque(const Sanitized& s) const noexcept;
+  Vec3 stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
+
+  ControllerParams p_{};
+  Mat3 J_inv_B_ = Mat3::Identity();
+  Vec3 s_G_ = Vec3::Zero();
+  bool configured_ = false;
+
+  Mode commanded_ = Mode::kStandby;
+  Mode active_ = Mode::kStandby;
+  bool fault_safe_ = false;
+  std::uint32_t invalid_streak_ = 0;
+  std::uint32_t valid_streak_ = 0;
+  bool have_last_time_ = false;
+  std::int64_t last_t_ns_ = 0;
+  bool escape_latched_ = false;
+  Vec3 escape_goal_B_ = Vec3::Zero();
+
+  bool reorient_pending_ = false;
+  double pending_t1_s_ = 0.0;
+  Vec3 pending_q_B_t1_ = Vec3::UnitX();
+  Vec3 pending_q_B_dot_t1_ = Vec3::Zero();
+  ReorientationPlan plan_{};
+  Vec3 hold_goal_B_ = Vec3::UnitZ();    // REORIENT after t1
+
+  ControllerCounters counters_{};
+};
+
+}  // namespace acs

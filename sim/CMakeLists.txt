@@ -1,0 +1,5 @@
+# Plant simulator (host tool). See sim/README section in the top README.
+find_package(Boost 1.74 REQUIRED)
+
+# Reference plant (truth model): rigid body + orbit, Boost.Odeint. Target acs::plant.
+add_subdirectory(plant)

@@ -1,0 +1,3 @@
+add_subdirectory(core)
+# Every target under src/ is flight code: the rules are applied here, once, to all of them.
+acs_enforce_flight_rules(${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,519 @@
+#include "acs/controller.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+
+#include "acs/limits.hpp"
+#include "acs/quaternion.hpp"
+#include "acs/unit_vector.hpp"
+
+namespace acs {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool positive(double v) noexcept { return std::isfinite(v) && v > 0.0; }
+bool non_negative(double v) noexcept { return std::isfinite(v) && v >= 0.0; }
+bool all_positive(const Vec3& v) noexcept {
+  return positive(v.x()) && positive(v.y()) && positive(v.z());
+}
+bool is_unit(const Vec3& v, double tol) noexcept {
+  return all_finite(v) && std::fabs(v.norm() - 1.0) <= tol;
+}
+bool is_pointing_mode(Mode m) noexcept { return m == Mode::kStabilize || m == Mode::kReorient; }
+
+ValidationResult bad(Status s, const char* field) noexcept { return ValidationResult{s, field}; }
+
+}  // namespace
+
+const char* to_string(Mode m) noexcept {
+  switch (m) {
+    case Mode::kStandby: return "STANDBY";
+    case Mode::kStabilize: return "STABILIZE";
+    case Mode::kReorient: return "REORIENT";
+    case Mode::kSafe: return "SAFE";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(GuidanceKind g) noexcept {
+  switch (g) {
+    case GuidanceKind::kInertialDirection: return "inertial_direction";
+    case GuidanceKind::kGroundStation: return "ground_station";
+  }
+  return "unknown";
+}
+
+ValidationResult validate(const ControllerParams& p) noexcept {
+  // Inertia: finite, symmetric, positive definite and not near singular.
+  if (!all_finite(p.J_B)) {
+    return bad(Status::kNonFinite, "J_B");
+  }
+  const double j_scale = p.J_B.cwiseAbs().maxCoeff();
+  if (!(j_scale > 0.0) || (p.J_B - p.J_B.transpose()).cwiseAbs().maxCoeff() > 1e-9 * j_scale) {
+    return bad(Status::kBadInertia, "J_B");
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(p.J_B, Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 1e-9 * j_scale)) {
+    return bad(Status::kBadInertia, "J_B");
+  }
+  if (!is_unit(p.e_B, 1e-6)) {
+    return bad(all_finite(p.e_B) ? Status::kNotUnit : Status::kNonFinite, "e_B");
+  }
+  if (!all_positive(p.stabilization.k1)) return bad(Status::kBadGain, "stabilization.k1");
+  if (!all_positive(p.stabilization.k2)) return bad(Status::kBadGain, "stabilization.k2");
+  if (!all_positive(p.tracking.k1)) return bad(Status::kBadGain, "tracking.k1");
+  if (!all_positive(p.tracking.k2)) return bad(Status::kBadGain, "tracking.k2");
+  if (!all_positive(p.torque_limit_B_Nm)) return bad(Status::kBadLimit, "torque_limit_B_Nm");
+  if (!non_negative(p.spin_damping_per_s)) return bad(Status::kBadGain, "spin_damping_per_s");
+  if (!non_negative(p.safe_rate_gain_per_s)) return bad(Status::kBadGain, "safe_rate_gain_per_s");
+
+  const GuidanceParams& g = p.guidance;
+  if (g.kind != GuidanceKind::kInertialDirection && g.kind != GuidanceKind::kGroundStation) {
+    return bad(Status::kBadGuidance, "guidance.kind");
+  }
+  if (!is_unit(g.q_I, 1e-6)) {
+    return bad(all_finite(g.q_I) ? Status::kNotUnit : Status::kNonFinite, "guidance.q_I");
+  }
+  if (!(std::fabs(g.station_lat_rad) <= 0.5 * kPi)) {
+    return bad(Status::kBadGuidance, "guidance.station_lat_rad");
+  }
+  if (!(std::fabs(g.station_lon_rad) <= 2.0 * kPi)) {
+    return bad(Status::kBadGuidance, "guidance.station_lon_rad");
+  }
+  if (!(g.station_height_m >= -1.0e4 && g.station_height_m <= 1.0e5)) {
+    return bad(Status::kBadGuidance, "guidance.station_height_m");
+  }
+  if (!positive(g.earth.mu_m3_s2)) return bad(Status::kBadGuidance, "guidance.earth.mu_m3_s2");
+  if (!(std::isfinite(g.earth.rate_rad_s) && std::fabs(g.earth.rate_rad_s) < 1e-3)) {
+    return bad(Status::kBadGuidance, "guidance.earth.rate_rad_s");
+  }
+  if (!std::isfinite(g.earth.theta0_rad)) {
+    return bad(Status::kBadGuidance, "guidance.earth.theta0_rad");
+  }
+  if (!positive(g.min_range_m)) return bad(Status::kBadLimit, "guidance.min_range_m");
+
+  const PlannerLimits& pl = p.planner;
+  if (!(positive(pl.delta_min) && pl.delta_min < 1.0)) {
+    return bad(Status::kBadLimit, "planner.delta_min");
+  }
+  if (!positive(pl.min_duration_s)) return bad(Status::kBadLimit, "planner.min_duration_s");
+  if (!(std::isfinite(pl.max_duration_s) && pl.max_duration_s > pl.min_duration_s)) {
+    return bad(Status::kBadLimit, "planner.max_duration_s");
+  }
+  if (!(positive(pl.unit_tol) && pl.unit_tol <= 0.1)) {
+    return bad(Status::kBadLimit, "planner.unit_tol");
+  }
+  if (!positive(pl.max_rate)) return bad(Status::kBadLimit, "planner.max_rate");
+
+  if (!(positive(p.unit_renorm_tol) && p.unit_renorm_tol <= 0.1)) {
+    return bad(Status::kBadLimit, "unit_renorm_tol");
+  }
+  if (!positive(p.max_rate_rad_s)) return bad(Status::kBadLimit, "max_rate_rad_s");
+  if (!positive(p.min_orbit_radius_m)) return bad(Status::kBadLimit, "min_orbit_radius_m");
+  if (!(std::isfinite(p.max_orbit_radius_m) && p.max_orbit_radius_m > p.min_orbit_radius_m)) {
+    return bad(Status::kBadLimit, "max_orbit_radius_m");
+  }
+  if (!positive(p.max_speed_m_s)) return bad(Status::kBadLimit, "max_speed_m_s");
+  if (!(non_negative(p.antipodal_cone_rad) && p.antipodal_cone_rad <= 0.25 * kPi)) {
+    return bad(Status::kBadLimit, "antipodal_cone_rad");
+  }
+  if (p.invalid_steps_to_safe < 1) return bad(Status::kBadLimit, "invalid_steps_to_safe");
+  if (p.valid_steps_to_recover < 1) return bad(Status::kBadLimit, "valid_steps_to_recover");
+  if (p.initial_mode != Mode::kStandby && p.initial_mode != Mode::kStabilize &&
+      p.initial_mode != Mode::kSafe) {
+    // REORIENT needs boundary conditions: it is entered by command only.
+    return bad(Status::kBadMode, "initial_mode");
+  }
+  return ValidationResult{};
+}
+
+ValidationResult Controller::configure(const ControllerParams& params) noexcept {
+  const ValidationResult v = validate(params);
+  if (v.status != Status::kOk) {
+    return v;
+  }
+  p_ = params;
+  p_.e_B.normalize();
+  p_.guidance.q_I.normalize();
+  J_inv_B_ = p_.J_B.inverse();
+  s_G_ = geodetic_to_ecef(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad,
+                          p_.guidance.station_height_m);
+  configured_ = true;
+  commanded_ = p_.initial_mode;
+  active_ = p_.initial_mode;
+  fault_safe_ = false;
+  invalid_streak_ = 0;
+  valid_streak_ = 0;
+  have_last_time_ = false;
+  last_t_ns_ = 0;
+  escape_latched_ = false;
+  reorient_pending_ = false;
+  plan_.clear();
+  hold_goal_B_ = p_.e_B;
+  counters_ = ControllerCounters{};
+  return v;
+}
+
+void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
+  s = Sanitized{};
+  if (have_last_time_ && in.t_ns <= last_t_ns_) {
+    s.first_error = Status::kTimeNotIncreasing;
+    return;  // a sample from the past is not used at all
+  }
+  s.t_s = static_cast<double>(in.t_ns) * 1e-9;
+  auto note = [&s](Status st) {
+    if (s.first_error == Status::kOk) {
+      s.first_error = st;
+    }
+  };
+  if (in.omega_valid) {
+    if (!all_finite(in.omega_BI_B)) {
+      note(Status::kNonFinite);
+    } else if (!(in.omega_BI_B.norm() <= p_.max_rate_rad_s)) {
+      note(Status::kOutOfRange);
+    } else {
+      s.omega_BI_B = in.omega_BI_B;
+      s.omega_ok = true;
+    }
+  }
+  if (in.attitude_valid) {
+    s.lambda_IB = in.lambda_IB;
+    const Status st = normalize_checked(s.lambda_IB, p_.unit_renorm_tol);
+    s.attitude_ok = st == Status::kOk;
+    if (!s.attitude_ok) {
+      note(st);
+    }
+  }
+  if (in.q_B_valid) {
+    s.q_B_meas = in.q_B_meas;
+    const Status st = normalize_checked(s.q_B_meas, p_.unit_renorm_tol);
+    s.q_B_ok = st == Status::kOk;
+    if (!s.q_B_ok) {
+      note(st);
+    }
+  }
+  if (in.nav_valid) {
+    if (!all_finite(in.r_G_m) || !all_finite(in.v_G_m_s)) {
+      note(Status::kNonFinite);
+    } else {
+      const double r = in.r_G_m.norm();
+      if (!(r >= p_.min_orbit_radius_m && r <= p_.max_orbit_radius_m) ||
+          !(in.v_G_m_s.norm() <= p_.max_speed_m_s)) {
+        note(Status::kOutOfRange);
+      } else {
+        s.nav_ok = true;
+      }
+    }
+  }
+}
+
+Status Controller::pointing_state(const ControllerInputs& in, const Sanitized& s,
+                                  VectorState& vs, double& range_m) const noexcept {
+  if (s.first_error == Status::kTimeNotIncreasing) {
+    return s.first_error;
+  }
+  const bool need_nav = p_.guidance.kind == GuidanceKind::kGroundStation;
+  const bool have = s.omega_ok && s.attitude_ok && (!need_nav || s.nav_ok) &&
+                    (!p_.use_measured_q_B || s.q_B_ok);
+  if (!have) {
+    return s.first_error != Status::kOk ? s.first_error : Status::kInputMissing;
+  }
+  GuidanceOutput g;
+  if (need_nav) {
+    const Status st = ground_station_guidance(s_G_, in.r_G_m, in.v_G_m_s, s.t_s, p_.guidance.earth,
+                                              s.lambda_IB, p_.guidance.min_range_m, g);
+    if (st != Status::kOk) {
+      return st;
+    }
+  } else {
+    inertial_guidance(p_.guidance.q_I, s.lambda_IB, g);
+  }
+  vs = vector_state(g.lambda_RB, s.omega_BI_B, g.frame, g.target);
+  if (p_.use_measured_q_B) {
+    replace_body_direction(vs, s.q_B_meas);
+  }
+  range_m = g.range_m;
+  return Status::kOk;
+}
+
+Vec3 Controller::safe_torque(const Sanitized& s) const noexcept {
+  if (!s.omega_ok) {
+    return Vec3::Zero();  // no rate known: command nothing rather than guess
+  }
+  return -p_.safe_rate_gain_per_s * (p_.J_B * s.omega_BI_B);
+}
+
+Vec3 Controller::stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept {
+  // Theorem 1 has a second, unstable equilibrium at q_B = −e_B, where u = 0 for equal gains.
+  // Within the antipodal cone a body-fixed goal perpendicular to e_B is used until q_B has
+  // left twice the cone (hysteresis); the goal is taken along q̇_B when the vector moves.
+  const double cone = p_.antipodal_cone_rad;
+  Vec3 target = goal_B;
+  if (cone > 0.0) {
+    const double ang = angle_between(vs.q_B, goal_B);
+    if (!escape_latched_ && ang > kPi - cone) {
+      escape_latched_ = true;
+      Vec3 n = perpendicular_part(goal_B, vs.q_B_dot);
+      escape_goal_B_ = n.norm() > 1e-9 ? Vec3(n.normalized()) : any_perpendicular(goal_B);
+    } else if (escape_latched_ && ang < kPi - 2.0 * cone) {
+      escape_latched_ = false;
+    }
+    if (escape_latched_) {
+      target = escape_goal_B_;
+      st = Status::kAntipodalEscape;
+      ++counters_.antipodal_escapes;
+    }
+  }
+  return stabilization_mu(vs.q_B, vs.q_B_dot, target, p_.stabilization);
+}
+
+Status Controller::start_plan(double t_s, const VectorState& vs) noexcept {
+  BoundaryConditions bc;
+  bc.t0_s = t_s;
+  bc.t1_s = pending_t1_s_;
+  bc.q_B_t0 = vs.q_B;
+  bc.q_B_dot_t0 = vs.q_B_dot;
+  bc.q_B_t1 = pending_q_B_t1_;
+  bc.q_B_dot_t1 = pending_q_B_dot_t1_;
+  reorient_pending_ = false;
+  const Status st = plan_.build(bc, p_.planner);
+  if (st == Status::kOk || st == Status::kPlanRepaired) {
+    ++counters_.plans_built;
+    if (st == Status::kPlanRepaired) {
+      ++counters_.plans_repaired;
+    }
+    hold_goal_B_ = plan_.boundary().q_B_t1;
+    return st;
+  }
+  // Refused: keep pointing with Theorem 1 at the configured axis.
+  ++counters_.plans_refused;
+  commanded_ = Mode::kStabilize;
+  active_ = Mode::kStabilize;
+  return st;
+}
+
+Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noexcept {
+  out = ControllerOutputs{};
+  if (!configured_) {
+    out.status = Status::kNotInitialized;
+    return out.status;
+  }
+  ++counters_.steps;
+
+  Sanitized s;
+  sanitize(in, s);
+  if (s.first_error != Status::kTimeNotIncreasing) {
+    have_last_time_ = true;
+    last_t_ns_ = in.t_ns;
+  }
+
+  VectorState vs;
+  double range_m = 0.0;
+  const Status pst = pointing_state(in, s, vs, range_m);
+  const bool pointing_ok = pst == Status::kOk;
+
+  // Fault management: latch SAFE after consecutive unusable steps, recover after good ones.
+  if (is_pointing_mode(commanded_)) {
+    if (pointing_ok) {
+      ++valid_streak_;
+      invalid_streak_ = 0;
+    } else {
+      ++invalid_streak_;
+      valid_streak_ = 0;
+      ++counters_.inputs_rejected;
+    }
+    if (!fault_safe_ && invalid_streak_ >= p_.invalid_steps_to_safe) {
+      fault_safe_ = true;
+      active_ = Mode::kSafe;
+      ++counters_.safe_entries;
+    } else if (fault_safe_ && valid_streak_ >= p_.valid_steps_to_recover) {
+      fault_safe_ = false;
+      active_ = commanded_;
+      ++counters_.recoveries;
+      if (commanded_ == Mode::kReorient && plan_.valid() && !reorient_pending_ &&
+          plan_.t1_s() - s.t_s >= p_.planner.min_duration_s) {
+        // Replan from the state measured now to the same terminal conditions.
+        pending_t1_s_ = plan_.t1_s();
+        pending_q_B_t1_ = plan_.boundary().q_B_t1;
+        pending_q_B_dot_t1_ = plan_.boundary().q_B_dot_t1;
+        reorient_pending_ = true;
+      } else if (commanded_ == Mode::kReorient && !reorient_pending_) {
+        plan_.clear();  // too late to replan: hold q_B(t1)
+      }
+    }
+  } else {
+    invalid_streak_ = 0;
+    valid_streak_ = 0;
+    if (!pointing_ok && s.first_error != Status::kOk) {
+      ++counters_.inputs_rejected;
+    }
+  }
+
+  Status st = Status::kOk;
+  Vec3 torque = Vec3::Zero();
+  Vec3 goal_B = p_.e_B;
+  switch (active_) {
+    case Mode::kStandby:
+      break;
+    case Mode::kSafe:
+      torque = safe_torque(s);
+      st = Status::kSafeMode;
+      break;
+    case Mode::kStabilize:
+    case Mode::kReorient: {
+      if (!pointing_ok) {
+        // Not yet latched SAFE: damp the rate for this step and report why.
+        torque = safe_torque(s);
+        st = pst;
+        break;
+      }
+      if (active_ == Mode::kReorient && reorient_pending_) {
+        st = start_plan(s.t_s, vs);
+      }
+      Vec3 mu = Vec3::Zero();
+      if (active_ == Mode::kReorient) {
+        goal_B = hold_goal_B_;
+        out.time_to_go_s = plan_.valid() && s.t_s < plan_.t1_s() ? plan_.t1_s() - s.t_s : 0.0;
+        PlanPoint pp;
+        if (plan_.valid() && s.t_s <= plan_.t1_s() && plan_.evaluate(s.t_s, pp) == Status::kOk) {
+          mu = tracking_mu(vs.q_B, vs.q_B_dot, pp.qhat_B, pp.qhat_B_dot, pp.uhat_B, p_.tracking);
+          out.plan_active = true;
+          out.qhat_B = pp.qhat_B;
+        } else {
+          mu = stabilize_mu(vs, hold_goal_B_, st);
+        }
+      } else {
+        mu = stabilize_mu(vs, p_.e_B, st);
+      }
+      const Vec3 spin = spin_damping_acceleration(vs.q_B, vs.omega_BR_B, p_.spin_damping_per_s);
+      torque = torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
+      out.mu_B = mu;
+      out.u_B = virtual_control(vs.q_B, mu);
+      break;
+    }
+  }
+
+  if (pointing_ok) {
+    out.pointing_valid = true;
+    out.q_B = vs.q_B;
+    out.q_B_dot = vs.q_B_dot;
+    out.psi_rad = angle_between(vs.q_B, goal_B);
+    out.range_m = range_m;
+  }
+  if (!all_finite(torque)) {
+    torque = Vec3::Zero();
+    st = Status::kNonFinite;
+  }
+  out.torque_unlimited_B_Nm = torque;
+  bool saturated = false;
+  out.torque_B_Nm = saturate_direction_preserving(torque, p_.torque_limit_B_Nm, saturated);
+  out.saturated = saturated;
+  if (saturated) {
+    ++counters_.saturated_steps;
+  }
+  out.mode = active_;
+  out.status = st;
+  return st;
+}
+
+Status Controller::request_mode(Mode m) noexcept {
+  if (!configured_) {
+    return Status::kNotInitialized;
+  }
+  if (m != Mode::kStandby && m != Mode::kStabilize && m != Mode::kSafe) {
+    ++counters_.commands_rejected;
+    return Status::kBadMode;  // REORIENT goes through request_reorient()
+  }
+  commanded_ = m;
+  reorient_pending_ = false;
+  plan_.clear();
+  if (!is_pointing_mode(m)) {
+    fault_safe_ = false;
+  }
+  if (!fault_safe_) {
+    active_ = m;
+  }
+  ++counters_.commands_accepted;
+  return Status::kOk;
+}
+
+Status Controller::request_reorient(double t1_s, const Vec3& q_B_t1,
+                                    const Vec3& q_B_dot_t1) noexcept {
+  if (!configured_) {
+    return Status::kNotInitialized;
+  }
+  Vec3 q1 = q_B_t1;
+  Status st = Status::kOk;
+  if (!std::isfinite(t1_s) || !all_finite(q_B_dot_t1)) {
+    st = Status::kNonFinite;
+  } else {
+    st = normalize_checked(q1, p_.planner.unit_tol);
+  }
+  if (st == Status::kOk && !(q_B_dot_t1.norm() <= p_.planner.max_rate)) {
+    st = Status::kOutOfRange;
+  }
+  if (st == Status::kOk && have_last_time_) {
+    const double span = t1_s - static_cast<double>(last_t_ns_) * 1e-9;
+    if (!(span >= p_.planner.min_duration_s && span <= p_.planner.max_duration_s)) {
+      st = Status::kBadTimeSpan;
+    }
+  }
+  if (st != Status::kOk) {
+    ++counters_.commands_rejected;
+    return st;
+  }
+  pending_t1_s_ = t1_s;
+  pending_q_B_t1_ = q1;
+  pending_q_B_dot_t1_ = q_B_dot_t1;
+  reorient_pending_ = true;
+  plan_.clear();
+  hold_goal_B_ = q1;
+  commanded_ = Mode::kReorient;
+  if (!fault_safe_) {
+    active_ = Mode::kReorient;
+  }
+  ++counters_.commands_accepted;
+  return Status::kOk;
+}
+
+Status Controller::set_pointing_axis(const Vec3& e_B) noexcept {
+  if (!configured_) {
+    return Status::kNotInitialized;
+  }
+  Vec3 e = e_B;
+  const Status st = normalize_checked(e, 1e-6);
+  if (st != Status::kOk) {
+    ++counters_.commands_rejected;
+    return st;
+  }
+  p_.e_B = e;
+  escape_latched_ = false;
+  ++counters_.commands_accepted;
+  return Status::kOk;
+}
+
+Status Controller::set_inertial_target(const Vec3& q_I) noexcept {
+  if (!configured_) {
+    return Status::kNotInitialized;
+  }
+  if (p_.guidance.kind != GuidanceKind::kInertialDirection) {
+    ++counters_.commands_rejected;
+    return Status::kBadGuidance;
+  }
+  Vec3 q = q_I;
+  const Status st = normalize_checked(q, 1e-6);
+  if (st != Status::kOk) {
+    ++counters_.commands_rejected;
+    return st;
+  }
+  p_.guidance.q_I = q;
+  escape_latched_ = false;
+  ++counters_.commands_accepted;
+  return Status::kOk;
+}
+
+}  // namespace acs

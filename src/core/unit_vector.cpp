@@ -1,0 +1,42 @@
+#include "acs/unit_vector.hpp"
+
+#include "acs/quaternion.hpp"
+
+namespace acs {
+
+Vec3 perpendicular_part(const Vec3& a_unit, const Vec3& v) noexcept {
+  return v - a_unit * a_unit.dot(v);
+}
+
+Vec3 any_perpendicular(const Vec3& a_unit) noexcept {
+  Eigen::Index i = 0;
+  a_unit.cwiseAbs().minCoeff(&i);
+  return perpendicular_part(a_unit, Vec3::Unit(i)).normalized();
+}
+
+Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddot,
+                          UnitVectorMotion& out) noexcept {
+  if (!all_finite(xi) || !all_finite(xi_dot) || !all_finite(xi_ddot)) {
+    return Status::kNonFinite;
+  }
+  const double delta = xi.norm();
+  if (!(delta >= kMinDirectionNorm)) {
+    return Status::kZeroVector;
+  }
+  const Vec3 q = xi / delta;
+  const double delta_dot = q.dot(xi_dot);
+  // (A1): q̇ = −q × (q × ξ̇/δ)
+  const Vec3 q_dot = perpendicular_part(q, xi_dot / delta);
+  // (A2), corrected: q̈ = −q × (q × (ξ̈/δ − 2 δ̇/δ² ξ̇)) − ‖q̇‖² q
+  const Vec3 q_ddot =
+      perpendicular_part(q, xi_ddot / delta - (2.0 * delta_dot / (delta * delta)) * xi_dot) -
+      q_dot.squaredNorm() * q;
+  out.q = q;
+  out.q_dot = q_dot;
+  out.q_ddot = q_ddot;
+  out.delta = delta;
+  out.delta_dot = delta_dot;
+  return Status::kOk;
+}
+
+}  // namespace acs

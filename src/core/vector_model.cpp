@@ -1,0 +1,56 @@
+#include "acs/vector_model.hpp"
+
+#include "acs/quaternion.hpp"
+
+namespace acs {
+
+VectorState vector_state(const Quat& lambda_RB, const Vec3& omega_BI_B,
+                         const ReferenceFrameMotion& frame, const TargetInRef& target) noexcept {
+  VectorState s;
+  s.omega_RI_B = to_body(lambda_RB, frame.omega_RI_R);
+  s.omega_RI_dot_B = to_body(lambda_RB, frame.omega_RI_R_dot);
+  s.omega_BR_B = omega_BI_B - s.omega_RI_B;
+  s.q_tilde_dot_B = to_body(lambda_RB, target.q_R_dot);     // (21)
+  s.q_tilde_ddot_B = to_body(lambda_RB, target.q_R_ddot);   // (24)
+  replace_body_direction(s, to_body(lambda_RB, target.q_R));
+  return s;
+}
+
+void replace_body_direction(VectorState& s, const Vec3& q_B) noexcept {
+  s.q_B = q_B;
+  s.q_B_dot = -s.omega_BR_B.cross(s.q_B) + s.q_tilde_dot_B;                      // (20)
+  s.p_B = -s.omega_BR_B.cross(s.q_B_dot + s.q_tilde_dot_B) + s.q_tilde_ddot_B;  // (23)
+}
+
+Vec3 virtual_control(const Vec3& q_B, const Vec3& mu_B) noexcept {
+  return -q_B.cross(q_B.cross(mu_B));  // (14)
+}
+
+Vec3 relative_acceleration_for(const VectorState& s, const Vec3& mu_B) noexcept {
+  // (31) with u from (14): q_B × u = q_B × μ_B, so −q_B × (u − p) = −q_B × (μ_B − p).
+  return -s.q_B.cross(mu_B - s.p_B);
+}
+
+Vec3 torque_for(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s, const Vec3& mu_B,
+                const Vec3& extra_omega_BR_dot_B) noexcept {
+  // (33): M_u = ω×(Jω) + J(ω_B^RI × ω_B^BR + Λ̃ ω̇_R^RI Λ) + J ω̇_B^BR(μ)
+  const Vec3 omega_BR_dot_B = relative_acceleration_for(s, mu_B) + extra_omega_BR_dot_B;
+  return omega_BI_B.cross(J_B * omega_BI_B) +
+         J_B * (s.omega_RI_B.cross(s.omega_BR_B) + s.omega_RI_dot_B + omega_BR_dot_B);
+}
+
+Vec3 relative_acceleration_from_torque(const Mat3& J_B, const Mat3& J_inv_B,
+                                       const Vec3& omega_BI_B, const VectorState& s,
+                                       const Vec3& torque_B) noexcept {
+  // (25) solved for ω̇_B^BR.
+  return J_inv_B * (torque_B - omega_BI_B.cross(J_B * omega_BI_B)) -
+         s.omega_RI_B.cross(s.omega_BR_B) - s.omega_RI_dot_B;
+}
+
+Vec3 virtual_control_from_torque(const Mat3& J_B, const Mat3& J_inv_B, const Vec3& omega_BI_B,
+                                 const VectorState& s, const Vec3& torque_B) noexcept {
+  const Vec3 wdot = relative_acceleration_from_torque(J_B, J_inv_B, omega_BI_B, s, torque_B);
+  return s.q_B.cross(wdot - s.q_B.cross(s.p_B));  // (30)
+}
+
+}  // namespace acs
