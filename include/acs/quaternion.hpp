@@ -20,6 +20,9 @@ Quat hamilton(const Quat& a, const Quat& b) noexcept;
 // v_B = Λ̃_RB ∘ v_R ∘ Λ_RB  (lambda_RB must be unit).
 Vec3 to_body(const Quat& lambda_RB, const Vec3& v_R) noexcept;
 
+// The matrix C_BR with C_BR v_R == to_body(lambda_RB, v_R), for mapping several vectors.
+Mat3 body_from_ref_matrix(const Quat& lambda_RB) noexcept;
+
 // v_R = Λ_RB ∘ v_B ∘ Λ̃_RB, the inverse of to_body().
 Vec3 to_ref(const Quat& lambda_RB, const Vec3& v_B) noexcept;
 

@@ -13,3 +13,11 @@ target_link_libraries(acs_plant
   PUBLIC Eigen3::Eigen Boost::headers)
 target_compile_features(acs_plant PUBLIC cxx_std_20)
 target_compile_options(acs_plant PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+
+# The plant is templated Boost.Odeint + Eigen code: unoptimized it is ~100x slower
+# (15000 x 0.1 s steps take ~1 s at -O0 against ~6 ms at -O2), which would break the
+# simulator's real-time budget in Debug builds. Keep it optimized there (debug info stays).
+option(ACS_PLANT_OPTIMIZE_DEBUG "Compile acs_plant with -O2 also in Debug builds" ON)
+if(ACS_PLANT_OPTIMIZE_DEBUG)
+  target_compile_options(acs_plant PRIVATE $<$<CONFIG:Debug>:-O2>)
+endif()

@@ -19,6 +19,10 @@ Vec3 to_body(const Quat& lambda_RB, const Vec3& v_R) noexcept {
   return lambda_RB.conjugate() * v_R;
 }
 
+Mat3 body_from_ref_matrix(const Quat& lambda_RB) noexcept {
+  return lambda_RB.conjugate().toRotationMatrix();
+}
+
 Vec3 to_ref(const Quat& lambda_RB, const Vec3& v_B) noexcept { return lambda_RB * v_B; }
 
 Quat compose(const Quat& lambda_AB, const Quat& lambda_BC) noexcept {
@@ -36,14 +40,10 @@ Quat about_z(double theta_rad) noexcept {
   return Quat(std::cos(h), 0.0, 0.0, std::sin(h));
 }
 
-bool all_finite(const Vec3& v) noexcept {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
+// x·0 is 0 for every finite x and NaN for ±Inf and NaN: one multiply and compare a component.
+bool all_finite(const Vec3& v) noexcept { return ((v.array() * 0.0) == 0.0).all(); }
 
-bool all_finite(const Quat& q) noexcept {
-  return std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) &&
-         std::isfinite(q.z());
-}
+bool all_finite(const Quat& q) noexcept { return ((q.coeffs().array() * 0.0) == 0.0).all(); }
 
 bool all_finite(const Mat3& m) noexcept {
   for (int i = 0; i < 3; ++i) {

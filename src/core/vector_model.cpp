@@ -6,13 +6,16 @@ namespace acs {
 
 VectorState vector_state(const Quat& lambda_RB, const Vec3& omega_BI_B,
                          const ReferenceFrameMotion& frame, const TargetInRef& target) noexcept {
+  // Five vectors are mapped from R to B: one matrix C_BR (the matrix of to_body()) is cheaper
+  // than five quaternion products.
+  const Mat3 C_BR = body_from_ref_matrix(lambda_RB);
   VectorState s;
-  s.omega_RI_B = to_body(lambda_RB, frame.omega_RI_R);
-  s.omega_RI_dot_B = to_body(lambda_RB, frame.omega_RI_R_dot);
+  s.omega_RI_B = C_BR * frame.omega_RI_R;
+  s.omega_RI_dot_B = C_BR * frame.omega_RI_R_dot;
   s.omega_BR_B = omega_BI_B - s.omega_RI_B;
-  s.q_tilde_dot_B = to_body(lambda_RB, target.q_R_dot);     // (21)
-  s.q_tilde_ddot_B = to_body(lambda_RB, target.q_R_ddot);   // (24)
-  replace_body_direction(s, to_body(lambda_RB, target.q_R));
+  s.q_tilde_dot_B = C_BR * target.q_R_dot;     // (21)
+  s.q_tilde_ddot_B = C_BR * target.q_R_ddot;   // (24)
+  replace_body_direction(s, C_BR * target.q_R);
   return s;
 }
 

@@ -1,0 +1,9 @@
+find_package(benchmark REQUIRED)
+
+# Google Benchmark: ns/step of Controller::step and of the planner.
+add_executable(bench_core bench_core.cpp core_fixtures.cpp)
+target_link_libraries(bench_core PRIVATE acs::core benchmark::benchmark)
+
+# Fixed-count driver for callgrind (instructions/step are counted between the toggles).
+add_executable(count_core_steps count_core_steps.cpp core_fixtures.cpp)
+target_link_libraries(count_core_steps PRIVATE acs::core)

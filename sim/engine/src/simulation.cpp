@@ -1,0 +1,175 @@
+#include "acs_sim/simulation.hpp"
+
+#include <GeographicLib/Geocentric.hpp>
+#include <cmath>
+
+namespace acs::sim {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+double angle_deg(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * kRadToDeg;
+}
+}  // namespace
+
+bool Simulation::configure(const SimulationConfig& c, ControllerPort& port, std::string* error) {
+  auto fail = [error](const std::string& why) {
+    if (error != nullptr) {
+      *error = why;
+    }
+    return false;
+  };
+  if (!(std::isfinite(c.duration_s) && c.duration_s > 0.0)) {
+    return fail("duration must be > 0");
+  }
+  if (!(std::isfinite(c.control_period_s) && c.control_period_s > 0.0)) {
+    return fail("control period must be > 0");
+  }
+  if (!c.e_B.allFinite() || std::fabs(c.e_B.norm() - 1.0) > 1e-6) {
+    return fail("pointing axis e_B must be a unit vector");
+  }
+  if (c.target.kind == TargetSpec::Kind::kInertialDirection &&
+      (!c.target.q_I.allFinite() || std::fabs(c.target.q_I.norm() - 1.0) > 1e-6)) {
+    return fail("target direction q_I must be a unit vector");
+  }
+  for (std::size_t i = 1; i < c.commands.size(); ++i) {
+    if (c.commands[i].t_s < c.commands[i - 1].t_s) {
+      return fail("commands must be in time order");
+    }
+  }
+  std::string why;
+  if (!plant_.configure(c.plant, c.initial, &why)) {
+    return fail("plant: " + why);
+  }
+  if (!sensors_.configure(c.sensors, c.seed, c.control_period_s, &why)) {
+    return fail("sensors: " + why);
+  }
+  if (!actuator_.configure(c.actuator, &why)) {
+    return fail(why);
+  }
+  config_ = c;
+  port_ = &port;
+  if (c.target.kind == TargetSpec::Kind::kGroundStation) {
+    double x = 0.0;
+    double y = 0.0;
+    double z = 0.0;
+    GeographicLib::Geocentric::WGS84().Forward(c.target.lat_rad * kRadToDeg,
+                                               c.target.lon_rad * kRadToDeg, c.target.height_m,
+                                               x, y, z);
+    station_G_m_ = Vec3(x, y, z);
+  }
+  goal_B_ = c.e_B;
+  next_command_ = 0;
+  step_ = 0;
+  total_steps_ = static_cast<std::uint64_t>(std::llround(c.duration_s / c.control_period_s)) + 1;
+  acc_ = Summary{};
+  acc_.scenario = c.name;
+  psi0_set_ = false;
+  last_above_s_ = -1.0;
+  terminal_pending_ = false;
+  return true;
+}
+
+TruthSnapshot Simulation::truth() const {
+  TruthSnapshot t;
+  const PlantState& s = plant_.state();
+  t.t_s = s.t_s;
+  t.lambda_IB = s.lambda_IB;
+  t.omega_BI_B = s.omega_BI_B;
+  t.r_G_m = plant_.r_G();
+  t.v_G_m_s = plant_.v_G();
+  if (config_.target.kind == TargetSpec::Kind::kGroundStation) {
+    const Vec3 xi_G = station_G_m_ - t.r_G_m;
+    t.q_B = plant_.lambda_GB().conjugate() * xi_G.normalized();
+  } else {
+    t.q_B = s.lambda_IB.conjugate() * config_.target.q_I;
+  }
+  return t;
+}
+
+const StepRecord& Simulation::step() {
+  const double dt = config_.control_period_s;
+  // Time on the control grid, from the step count (no accumulated rounding).
+  const double t = config_.initial.t_s + static_cast<double>(step_) * dt;
+
+  while (next_command_ < config_.commands.size() &&
+         config_.commands[next_command_].t_s <= t + 1e-9) {
+    const TimedCommand& cmd = config_.commands[next_command_++];
+    if (port_->command(cmd)) {
+      if (cmd.kind == TimedCommand::Kind::kReorient) {
+        goal_B_ = cmd.q_B_t1.normalized();
+        terminal_pending_ = true;
+        terminal_t1_s_ = cmd.t1_s;
+      }
+    } else {
+      ++acc_.commands_refused;
+    }
+  }
+
+  const TruthSnapshot tr = truth();
+  rec_ = StepRecord{};
+  rec_.step = step_;
+  rec_.t_s = t;
+  rec_.sample = sensors_.sample(tr);
+  TorqueReply reply;
+  port_->exchange(rec_.sample, reply);
+  const Vec3 applied = actuator_.apply(t, dt, reply.received, reply.torque_B_Nm);
+
+  rec_.psi_deg = angle_deg(tr.q_B, goal_B_);
+  rec_.omega_BI_B = tr.omega_BI_B;
+  rec_.q_B = tr.q_B;
+  rec_.torque_command_B_Nm = reply.received ? reply.torque_B_Nm : Vec3::Zero();
+  rec_.torque_applied_B_Nm = applied;
+  rec_.reply_received = reply.received;
+  rec_.qhat_valid = reply.received && reply.qhat_valid;
+  rec_.qhat_B = reply.qhat_B;
+  rec_.mode = reply.mode;
+  rec_.status = reply.status;
+  rec_.saturated = reply.saturated;
+  rec_.time_to_go_s = reply.time_to_go_s;
+
+  // Summary
+  if (!psi0_set_) {
+    acc_.psi0_deg = rec_.psi_deg;
+    psi0_set_ = true;
+  }
+  acc_.psi_final_deg = rec_.psi_deg;
+  if (rec_.psi_deg >= config_.psi_threshold_deg) {
+    last_above_s_ = t;
+  }
+  if (terminal_pending_ && std::fabs(t - terminal_t1_s_) <= 0.5 * dt) {
+    acc_.has_terminal = true;
+    acc_.terminal_error_deg = rec_.psi_deg;
+    terminal_pending_ = false;
+  }
+  acc_.max_torque_Nm = std::fmax(acc_.max_torque_Nm, applied.cwiseAbs().maxCoeff());
+  if (!done() && step_ + 1 < total_steps_) {
+    acc_.torque_energy += applied.squaredNorm() * dt;
+  }
+  acc_.replies_missing += reply.received ? 0 : 1;
+  acc_.saturated_steps += rec_.saturated ? 1 : 0;
+  acc_.steps = step_ + 1;
+  acc_.simulated_s = t - config_.initial.t_s;
+
+  // The last step records the final state; nothing is propagated past the end.
+  if (step_ + 1 < total_steps_) {
+    plant_.propagate(dt, applied);
+  }
+  ++step_;
+  return rec_;
+}
+
+Summary Simulation::summary() const {
+  Summary s = acc_;
+  s.actuator_timeouts = actuator_.timeouts();
+  s.settled = s.steps > 0 && s.psi_final_deg < config_.psi_threshold_deg;
+  if (s.settled) {
+    s.settle_time_s = last_above_s_ < 0.0 ? 0.0
+                                          : last_above_s_ + config_.control_period_s -
+                                                config_.initial.t_s;
+  }
+  return s;
+}
+
+}  // namespace acs::sim

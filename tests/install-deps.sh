@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the project needs, only those missing (apt-get; sudo when
+# not root). Usage: tests/install-deps.sh [--cross]   (--cross: the cross-compilation set too)
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev                 # core
+  libboost-dev                  # odeint (simulator)
+  libgtest-dev libgmock-dev     # tests
+  libbenchmark-dev valgrind     # benchmarks, instruction counts
+  libtomlplusplus-dev libcli11-dev libgeographiclib-dev liberfa-dev gnuplot-nox  # simulator
+  cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    sudo_cmd=(sudo)
+  else
+    echo "install-deps: not root and no sudo; install these packages: ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,351 @@
+// Core math, part 3: ground-station guidance (45)–(58) with the ERRATA corrections to (45),
+// (48) and (57). The truth is an orbit propagated with odeint in the INERTIAL frame (two-body,
+// Example 1's elements, converted with the test's own Kepler→Cartesian), turned into the
+// Greenwich frame G with θ(t) = θ̇ t; the line of sight q_G(t) = (s_G − r_G)/‖·‖ is then
+// differentiated numerically.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <type_traits>
+#include <vector>
+
+#include "acs/guidance.hpp"
+#include "acs/quaternion.hpp"
+#include "acs/vector_model.hpp"
+
+namespace {
+
+using acs::Mat3;
+using acs::Quat;
+using acs::Status;
+using acs::Vec3;
+namespace odeint = boost::numeric::odeint;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kMu = 3.986005e14;
+constexpr double kEarthRate = 7.292115e-5;
+
+// ---- The test's own quaternion algebra (scalar first, Hamilton product) -------------------
+struct TQ {
+  double w = 1.0;
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+};
+TQ from_core(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+Quat to_core(const TQ& q) { return Quat(q.w, q.x, q.y, q.z); }
+TQ pure(const Vec3& v) { return {0.0, v[0], v[1], v[2]}; }
+Vec3 vec(const TQ& q) { return Vec3(q.x, q.y, q.z); }
+TQ conj(const TQ& q) { return {q.w, -q.x, -q.y, -q.z}; }
+TQ scale(const TQ& q, double s) { return {s * q.w, s * q.x, s * q.y, s * q.z}; }
+double qnorm(const TQ& q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
+TQ mul(const TQ& a, const TQ& b) {
+  TQ r;
+  r.w = a.w * b.w - (a.x * b.x + a.y * b.y + a.z * b.z);
+  r.x = a.w * b.x + b.w * a.x + (a.y * b.z - a.z * b.y);
+  r.y = a.w * b.y + b.w * a.y + (a.z * b.x - a.x * b.z);
+  r.z = a.w * b.z + b.w * a.z + (a.x * b.y - a.y * b.x);
+  return r;
+}
+Vec3 sandwich_to_body(const TQ& lam, const Vec3& v) {
+  return vec(mul(mul(conj(lam), pure(v)), lam));
+}
+TQ exp_half(const Vec3& w, double t) {
+  const double n = w.norm();
+  const double h = 0.5 * n * t;
+  const double s = std::sin(h) / n;
+  return {std::cos(h), s * w[0], s * w[1], s * w[2]};
+}
+
+template <class F>
+auto fd1(F f, double t, double h) {
+  using V = std::decay_t<decltype(f(t))>;
+  const V a = f(t - 2 * h), b = f(t - h), c = f(t + h), d = f(t + 2 * h);
+  return V((a - 8.0 * b + 8.0 * c - d) / (12.0 * h));
+}
+template <class F>
+auto fd2(F f, double t, double h) {
+  using V = std::decay_t<decltype(f(t))>;
+  const V a = f(t - 2 * h), b = f(t - h), m = f(t), c = f(t + h), d = f(t + 2 * h);
+  return V((-a + 16.0 * b - 30.0 * m + 16.0 * c - d) / (12.0 * h * h));
+}
+
+::testing::AssertionResult near_rel(const Vec3& got, const Vec3& want, double rel,
+                                    double abs_floor = 0.0) {
+  const double err = (got - want).norm();
+  const double lim = rel * std::max(got.norm(), want.norm()) + abs_floor;
+  if (err <= lim) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << "got " << got.transpose() << " want " << want.transpose() << " |err| " << err
+         << " > " << lim << " (rel err " << err / std::max(want.norm(), 1e-300) << ")";
+}
+
+// Rz(θ): active rotation about z. G is I turned by +θ: v_G = Rz(θ)ᵀ v_I.
+Mat3 rz(double th) {
+  Mat3 m;
+  m << std::cos(th), -std::sin(th), 0, std::sin(th), std::cos(th), 0, 0, 0, 1;
+  return m;
+}
+
+// ---- Orbit truth ---------------------------------------------------------------------------
+struct Elements {
+  double a = 7028e3, e = 0.001, i = 1.439897, raan = 1.523599, argp = 0.0, M = 1.23;
+};
+struct RV {
+  Vec3 r, v;
+};
+RV kepler_to_cartesian(const Elements& el, double mu) {
+  double E = el.M;
+  for (int k = 0; k < 50; ++k) E -= (E - el.e * std::sin(E) - el.M) / (1 - el.e * std::cos(E));
+  const double nu = 2 * std::atan2(std::sqrt(1 + el.e) * std::sin(E / 2),
+                                   std::sqrt(1 - el.e) * std::cos(E / 2));
+  const double p = el.a * (1 - el.e * el.e);
+  const double r = el.a * (1 - el.e * std::cos(E));
+  const Vec3 r_pf(r * std::cos(nu), r * std::sin(nu), 0);
+  const Vec3 v_pf = std::sqrt(mu / p) * Vec3(-std::sin(nu), el.e + std::cos(nu), 0);
+  const double cO = std::cos(el.raan), sO = std::sin(el.raan), ci = std::cos(el.i),
+               si = std::sin(el.i), cw = std::cos(el.argp), sw = std::sin(el.argp);
+  Mat3 Q;
+  Q << cO * cw - sO * sw * ci, -cO * sw - sO * cw * ci, sO * si,  //
+      sO * cw + cO * sw * ci, -sO * sw + cO * cw * ci, -cO * si,  //
+      sw * si, cw * si, ci;
+  return {Q * r_pf, Q * v_pf};
+}
+
+// Inertial two-body propagation, stored every second (fixed-step RK7(8), dt = 0.5 s, so that
+// every stored sample lies on one and the same numerical trajectory).
+class InertialOrbit {
+ public:
+  static constexpr int kSeconds = 3200;
+  InertialOrbit() {
+    using State = std::array<double, 6>;
+    const RV rv0 = kepler_to_cartesian(Elements{}, kMu);
+    State x = {rv0.r.x(), rv0.r.y(), rv0.r.z(), rv0.v.x(), rv0.v.y(), rv0.v.z()};
+    auto sys = [](const State& s, State& d, double) {
+      const Vec3 r(s[0], s[1], s[2]);
+      const Vec3 a = -kMu / std::pow(r.norm(), 3) * r;
+      d = {s[3], s[4], s[5], a.x(), a.y(), a.z()};
+    };
+    odeint::runge_kutta_fehlberg78<State> st;
+    samples_.reserve(kSeconds + 1);
+    double t = 0.0;
+    for (int k = 0; k <= kSeconds; ++k) {
+      samples_.push_back({Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5])});
+      for (int j = 0; j < 2; ++j, t += 0.5) st.do_step(sys, x, t, 0.5);
+    }
+  }
+  // t must be an integer number of seconds in [0, kSeconds].
+  const RV& at(double t) const { return samples_.at(static_cast<std::size_t>(std::lround(t))); }
+
+ private:
+  std::vector<RV> samples_;
+};
+
+const InertialOrbit& orbit() {
+  static const InertialOrbit o;
+  return o;
+}
+
+// Spacecraft position and velocity relative to G, in G axes.
+RV to_greenwich(const RV& in, double t) {
+  const Mat3 c = rz(kEarthRate * t).transpose();
+  const Vec3 w(0, 0, kEarthRate);
+  return {c * in.r, c * (in.v - w.cross(in.r))};
+}
+
+Vec3 station_G() { return acs::geodetic_to_ecef(kPi / 4, kPi / 3, 0.0); }
+
+// Example 1's Λ_IB(t0), normalized.
+TQ example1_lambda_IB() {
+  TQ q{0.670900566645541, -0.077273729904976, -0.1628015368791540, -0.719316939833235};
+  return scale(q, 1.0 / qnorm(q));
+}
+
+// ---- WGS84 ---------------------------------------------------------------------------------
+TEST(CoreGuidance, GeodeticToEcefKnownValues) {
+  const double a = 6378137.0;
+  const double b = 6356752.314245;  // a (1 − f)
+  EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(0, 0, 0), Vec3(a, 0, 0), 0, 1e-9));
+  EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(kPi / 2, 0, 0), Vec3(0, 0, b), 0, 1e-6));
+  EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(-kPi / 2, 1.0, 0), Vec3(0, 0, -b), 0, 1e-6));
+  EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(0, kPi / 2, 0), Vec3(0, a, 0), 0, 1e-9));
+  EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(0, kPi, 100.0), Vec3(-(a + 100.0), 0, 0), 0, 1e-8));
+  // 45° N, 0° E (tabulated: N(45°) = 6388838.2901 m).
+  EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(kPi / 4, 0, 0), Vec3(4517590.8788, 0, 4487348.4088),
+                       0, 1e-3));
+  // The station of Example 1 against the reduced-latitude form: tan β = (b/a) tan φ,
+  // x = a cos β cos λ, y = a cos β sin λ, z = b sin β.
+  for (double lat : {kPi / 4, 0.3, -1.2, 1.5}) {
+    for (double lon : {kPi / 3, -2.0}) {
+      const double beta = std::atan((b / a) * std::tan(lat));
+      const Vec3 want(a * std::cos(beta) * std::cos(lon), a * std::cos(beta) * std::sin(lon),
+                      b * std::sin(beta));
+      EXPECT_TRUE(near_rel(acs::geodetic_to_ecef(lat, lon, 0.0), want, 0, 2e-6)) << lat;
+      // Height is along the ellipsoid normal (cos φ cos λ, cos φ sin λ, sin φ).
+      const Vec3 n = (acs::geodetic_to_ecef(lat, lon, 1000.0) - acs::geodetic_to_ecef(lat, lon, 0.0)) / 1000.0;
+      EXPECT_TRUE(near_rel(n, Vec3(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon),
+                                   std::sin(lat)),
+                           0, 1e-9));
+    }
+  }
+}
+
+TEST(CoreGuidance, EarthRotationAngle) {
+  acs::EarthModel e;
+  EXPECT_EQ(e.rate_rad_s, kEarthRate);
+  EXPECT_EQ(e.mu_m3_s2, kMu);
+  EXPECT_DOUBLE_EQ(acs::earth_rotation_angle(1000.0, e), kEarthRate * 1000.0);
+  e.theta0_rad = 0.5;
+  EXPECT_DOUBLE_EQ(acs::earth_rotation_angle(-10.0, e), 0.5 - kEarthRate * 10.0);
+}
+
+// ---- The orbit truth itself ----------------------------------------------------------------
+TEST(CoreGuidance, OdeintOrbitAgreesWithKeplerClosedForm) {
+  Elements el;
+  const double n = std::sqrt(kMu / (el.a * el.a * el.a));
+  for (double t : {1000.0, 3200.0}) {
+    Elements et = el;
+    et.M = el.M + n * t;
+    const RV want = kepler_to_cartesian(et, kMu);
+    EXPECT_TRUE(near_rel(orbit().at(t).r, want.r, 0, 1e-3)) << t;
+    EXPECT_TRUE(near_rel(orbit().at(t).v, want.v, 0, 1e-6)) << t;
+  }
+}
+
+// ---- Corrected (48) ------------------------------------------------------------------------
+TEST(CoreGuidance, TwoBodyAccelRotatingMatchesDerivativeOfGreenwichVelocity) {
+  const acs::EarthModel earth;
+  const double h = 2.0;
+  for (double t : {10.0, 700.0, 1800.0, 3100.0}) {
+    auto rg = [&](double s) -> Vec3 { return to_greenwich(orbit().at(s), s).r; };
+    auto vg = [&](double s) -> Vec3 { return to_greenwich(orbit().at(s), s).v; };
+    const RV g = to_greenwich(orbit().at(t), t);
+    EXPECT_TRUE(near_rel(fd1(rg, t, h), g.v, 1e-10)) << t;  // the test's own conversion
+    const Vec3 a = acs::two_body_accel_rotating(g.r, g.v, earth);
+    EXPECT_TRUE(near_rel(a, fd1(vg, t, h), 1e-9)) << t;
+  }
+}
+
+// ---- (45)–(58): the target and its derivatives in G; Λ_GB; the full chain in B -----------
+TEST(CoreGuidance, GroundStationTargetDerivativesMatchFiniteDifferences) {
+  const acs::EarthModel earth;
+  const Vec3 s_G = station_G();
+  const TQ l_IB0 = example1_lambda_IB();
+  std::mt19937_64 g(0x5eed3001);
+  std::uniform_real_distribution<double> U(-2e-3, 2e-3);
+  const double h = 2.0;
+  for (double t : {20.0, 600.0, 1500.0, 2900.0}) {
+    for (const Vec3& w_BI : {Vec3(0, 0.001, 0), Vec3(U(g), U(g), U(g))}) {
+      // Body attitude under a constant body rate (closed form).
+      auto l_IB = [&](double s) { return mul(l_IB0, exp_half(w_BI, s)); };
+      auto q_G = [&](double s) -> Vec3 {
+        const Vec3 xi = s_G - to_greenwich(orbit().at(s), s).r;
+        return xi / xi.norm();
+      };
+      auto q_I = [&](double s) -> Vec3 {
+        const Vec3 xi = rz(kEarthRate * s) * s_G - orbit().at(s).r;
+        return xi / xi.norm();
+      };
+      auto q_B = [&](double s) -> Vec3 { return sandwich_to_body(l_IB(s), q_I(s)); };
+
+      const RV gs = to_greenwich(orbit().at(t), t);
+      acs::GuidanceOutput out;
+      ASSERT_EQ(acs::ground_station_guidance(s_G, gs.r, gs.v, t, earth, to_core(l_IB(t)), 1000.0,
+                                             out),
+                Status::kOk);
+      EXPECT_TRUE(near_rel(out.target.q_R, q_G(t), 1e-14)) << t;
+      EXPECT_TRUE(near_rel(out.target.q_R_dot, fd1(q_G, t, h), 1e-8)) << t;
+      EXPECT_TRUE(near_rel(out.target.q_R_ddot, fd2(q_G, t, h), 1e-6)) << t;
+      EXPECT_NEAR(out.range_m, (s_G - gs.r).norm(), 1e-9 * out.range_m);
+      EXPECT_EQ(out.frame.omega_RI_R, Vec3(0, 0, kEarthRate));
+      EXPECT_EQ(out.frame.omega_RI_R_dot, Vec3::Zero());
+
+      // Λ_RB = Λ_GB maps the G direction to the same body vector as Λ_IB maps the inertial one.
+      const Vec3 via_G = sandwich_to_body(from_core(out.lambda_RB), q_G(t));
+      const Vec3 via_I = sandwich_to_body(l_IB(t), q_I(t));
+      EXPECT_TRUE(near_rel(via_G, via_I, 1e-13)) << t;
+      EXPECT_TRUE(near_rel(acs::to_body(out.lambda_RB, q_G(t)), acs::to_body(to_core(l_IB(t)), q_I(t)),
+                           1e-13));
+      EXPECT_NEAR(out.lambda_RB.norm(), 1.0, 1e-15);
+
+      // Whole chain in B: vector_state with the guidance output reproduces the true motion of
+      // q_B(t) = Λ̃_IB(t) q_I(t) Λ_IB(t), which never uses G.
+      const acs::VectorState vs = acs::vector_state(out.lambda_RB, w_BI, out.frame, out.target);
+      EXPECT_TRUE(near_rel(vs.q_B, q_B(t), 1e-13));
+      EXPECT_TRUE(near_rel(vs.q_B_dot, fd1(q_B, t, h), 1e-8)) << t;
+      // ω_B^BI constant ⇒ ω̇_B^BR = −(ω_B^RI × ω_B^BR) (ω̇_G^GI = 0).
+      const Vec3 wdot_BR = -vs.omega_RI_B.cross(vs.omega_BR_B);
+      EXPECT_TRUE(near_rel(-wdot_BR.cross(vs.q_B) + vs.p_B, fd2(q_B, t, h), 1e-6)) << t;
+    }
+  }
+}
+
+TEST(CoreGuidance, GroundStationRejectsBadInputsAndLeavesOutputUntouched) {
+  const acs::EarthModel earth;
+  const Vec3 s_G = station_G();
+  const RV gs = to_greenwich(orbit().at(100.0), 100.0);
+  const Quat l = to_core(example1_lambda_IB());
+  acs::GuidanceOutput sentinel;
+  sentinel.range_m = 42.0;
+  sentinel.target.q_R = Vec3(0, 1, 0);
+  auto untouched = [&](const acs::GuidanceOutput& o) {
+    return o.range_m == 42.0 && o.target.q_R == Vec3(0, 1, 0) &&
+           o.lambda_RB.coeffs() == Quat::Identity().coeffs();
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  {
+    acs::GuidanceOutput o = sentinel;
+    EXPECT_EQ(acs::ground_station_guidance(s_G, Vec3(nan, 0, 0), gs.v, 100.0, earth, l, 1000.0, o),
+              Status::kNonFinite);
+    EXPECT_TRUE(untouched(o));
+  }
+  {
+    acs::GuidanceOutput o = sentinel;
+    EXPECT_EQ(acs::ground_station_guidance(s_G, gs.r, Vec3(0, nan, 0), 100.0, earth, l, 1000.0, o),
+              Status::kNonFinite);
+    EXPECT_TRUE(untouched(o));
+  }
+  {
+    acs::GuidanceOutput o = sentinel;
+    EXPECT_EQ(acs::ground_station_guidance(s_G, gs.r, gs.v, nan, earth, l, 1000.0, o),
+              Status::kNonFinite);
+    EXPECT_TRUE(untouched(o));
+  }
+  {
+    // Spacecraft 500 m from the station: below min_range.
+    acs::GuidanceOutput o = sentinel;
+    EXPECT_EQ(acs::ground_station_guidance(s_G, s_G + Vec3(300, 400, 0), gs.v, 100.0, earth, l,
+                                           1000.0, o),
+              Status::kZeroVector);
+    EXPECT_TRUE(untouched(o));
+  }
+  {
+    // r_G below 1 km.
+    acs::GuidanceOutput o = sentinel;
+    EXPECT_EQ(acs::ground_station_guidance(s_G, Vec3(10, 0, 0), gs.v, 100.0, earth, l, 1000.0, o),
+              Status::kZeroVector);
+    EXPECT_TRUE(untouched(o));
+  }
+}
+
+TEST(CoreGuidance, InertialGuidanceIsTheIdentityFrame) {
+  const TQ l = example1_lambda_IB();
+  acs::GuidanceOutput out;
+  out.range_m = 5.0;
+  const Vec3 q_I = Vec3(1, 2, 2) / 3.0;
+  acs::inertial_guidance(q_I, to_core(l), out);
+  EXPECT_EQ(out.target.q_R, q_I);
+  EXPECT_EQ(out.target.q_R_dot, Vec3::Zero());
+  EXPECT_EQ(out.target.q_R_ddot, Vec3::Zero());
+  EXPECT_EQ(out.frame.omega_RI_R, Vec3::Zero());
+  EXPECT_EQ(out.frame.omega_RI_R_dot, Vec3::Zero());
+  EXPECT_EQ(out.lambda_RB.coeffs(), to_core(l).coeffs());
+  EXPECT_EQ(out.range_m, 0.0);
+}
+
+}  // namespace

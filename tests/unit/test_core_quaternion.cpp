@@ -1,0 +1,323 @@
+// Core math, part 1: quaternion and frame helpers (include/acs/quaternion.hpp) against an
+// explicit scalar-first Hamilton product written out in this file, closed-form rotations and
+// finite differences. Nothing here calls the core to check the core.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "acs/quaternion.hpp"
+
+namespace {
+
+using acs::Quat;
+using acs::Status;
+using acs::Vec3;
+
+constexpr double kPi = std::numbers::pi;
+
+// ---- The test's own quaternion algebra (scalar first, Hamilton product) -------------------
+struct TQ {
+  double w = 1.0;
+  double x = 0.0;
+  double y = 0.0;
+  double z = 0.0;
+};
+
+TQ from_core(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+Quat to_core(const TQ& q) { return Quat(q.w, q.x, q.y, q.z); }
+TQ pure(const Vec3& v) { return {0.0, v[0], v[1], v[2]}; }
+Vec3 vec(const TQ& q) { return Vec3(q.x, q.y, q.z); }
+TQ conj(const TQ& q) { return {q.w, -q.x, -q.y, -q.z}; }
+TQ scale(const TQ& q, double s) { return {s * q.w, s * q.x, s * q.y, s * q.z}; }
+double qnorm(const TQ& q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
+
+// (a0 + a)(b0 + b) = a0 b0 − a·b + a0 b + b0 a + a × b, every component written out.
+TQ mul(const TQ& a, const TQ& b) {
+  TQ r;
+  r.w = a.w * b.w - (a.x * b.x + a.y * b.y + a.z * b.z);
+  r.x = a.w * b.x + b.w * a.x + (a.y * b.z - a.z * b.y);
+  r.y = a.w * b.y + b.w * a.y + (a.z * b.x - a.x * b.z);
+  r.z = a.w * b.z + b.w * a.z + (a.x * b.y - a.y * b.x);
+  return r;
+}
+
+// v_B = Λ̃ ∘ v ∘ Λ with the test's product.
+Vec3 sandwich_to_body(const TQ& lam, const Vec3& v) { return vec(mul(mul(conj(lam), pure(v)), lam)); }
+// v_R = Λ ∘ v ∘ Λ̃.
+Vec3 sandwich_to_ref(const TQ& lam, const Vec3& v) { return vec(mul(mul(lam, pure(v)), conj(lam))); }
+
+// Closed-form exponential exp(ω t / 2) of a constant rate ω.
+TQ exp_half(const Vec3& w, double t) {
+  const double n = w.norm();
+  const double h = 0.5 * n * t;
+  const double s = std::sin(h) / n;
+  return {std::cos(h), s * w[0], s * w[1], s * w[2]};
+}
+
+struct Rng {
+  explicit Rng(std::uint64_t seed) : g(seed) {}
+  double uni(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
+  double gauss() { return std::normal_distribution<double>(0.0, 1.0)(g); }
+  Vec3 vec3(double lo, double hi) { return Vec3(uni(lo, hi), uni(lo, hi), uni(lo, hi)); }
+  Vec3 unit3() {
+    Vec3 v(gauss(), gauss(), gauss());
+    return v / v.norm();
+  }
+  TQ unit_quat() {
+    TQ q{gauss(), gauss(), gauss(), gauss()};
+    return scale(q, 1.0 / qnorm(q));
+  }
+  std::mt19937_64 g;
+};
+
+double max_abs_diff(const TQ& a, const TQ& b) {
+  return std::max({std::fabs(a.w - b.w), std::fabs(a.x - b.x), std::fabs(a.y - b.y),
+                   std::fabs(a.z - b.z)});
+}
+
+// ---- Hamilton product ----------------------------------------------------------------------
+TEST(CoreQuaternion, HamiltonBasisIdentities) {
+  const Quat one(1, 0, 0, 0), i(0, 1, 0, 0), j(0, 0, 1, 0), k(0, 0, 0, 1);
+  auto expect_eq = [](const Quat& got, double w, double x, double y, double z) {
+    EXPECT_EQ(got.w(), w);
+    EXPECT_EQ(got.x(), x);
+    EXPECT_EQ(got.y(), y);
+    EXPECT_EQ(got.z(), z);
+  };
+  expect_eq(acs::hamilton(i, j), 0, 0, 0, 1);    // ij = k
+  expect_eq(acs::hamilton(j, i), 0, 0, 0, -1);   // ji = −k
+  expect_eq(acs::hamilton(j, k), 0, 1, 0, 0);    // jk = i
+  expect_eq(acs::hamilton(k, i), 0, 0, 1, 0);    // ki = j
+  expect_eq(acs::hamilton(i, i), -1, 0, 0, 0);   // i² = −1
+  expect_eq(acs::hamilton(one, k), 0, 0, 0, 1);
+}
+
+TEST(CoreQuaternion, HamiltonMatchesExplicitProduct) {
+  Rng rng(0x5eed0001);
+  double worst = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    // Not necessarily unit: the product is bilinear.
+    const TQ a{rng.uni(-3, 3), rng.uni(-3, 3), rng.uni(-3, 3), rng.uni(-3, 3)};
+    const TQ b{rng.uni(-3, 3), rng.uni(-3, 3), rng.uni(-3, 3), rng.uni(-3, 3)};
+    const TQ got = from_core(acs::hamilton(to_core(a), to_core(b)));
+    const double err = max_abs_diff(got, mul(a, b)) / (qnorm(a) * qnorm(b));
+    worst = std::max(worst, err);
+  }
+  EXPECT_LE(worst, 1e-15);
+}
+
+// ---- to_body / to_ref ----------------------------------------------------------------------
+TEST(CoreQuaternion, ToBodyKnownValue) {
+  // Λ_RB = rotation of B by +90° about z of R: x_R seen in B is −y_B.
+  const double c = std::cos(kPi / 4), s = std::sin(kPi / 4);
+  const Vec3 v_B = acs::to_body(Quat(c, 0, 0, s), Vec3::UnitX());
+  EXPECT_NEAR(v_B.x(), 0.0, 1e-15);
+  EXPECT_NEAR(v_B.y(), -1.0, 1e-15);
+  EXPECT_NEAR(v_B.z(), 0.0, 1e-15);
+}
+
+TEST(CoreQuaternion, ToBodyMatchesExplicitSandwich) {
+  Rng rng(0x5eed0002);
+  double worst = 0.0;
+  double worst_scalar = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const TQ lam = rng.unit_quat();
+    const Vec3 v = rng.vec3(-10, 10);
+    const TQ full = mul(mul(conj(lam), pure(v)), lam);
+    worst_scalar = std::max(worst_scalar, std::fabs(full.w) / v.norm());
+    const Vec3 got = acs::to_body(to_core(lam), v);
+    worst = std::max(worst, (got - vec(full)).norm() / v.norm());
+    EXPECT_NEAR(got.norm(), v.norm(), 1e-14 * v.norm());
+  }
+  EXPECT_LE(worst, 2e-15);
+  EXPECT_LE(worst_scalar, 2e-15);
+}
+
+TEST(CoreQuaternion, ToRefMatchesExplicitSandwichAndInvertsToBody) {
+  Rng rng(0x5eed0003);
+  double worst = 0.0;
+  double worst_roundtrip = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const TQ lam = rng.unit_quat();
+    const Vec3 v = rng.vec3(-10, 10);
+    const Vec3 got = acs::to_ref(to_core(lam), v);
+    worst = std::max(worst, (got - sandwich_to_ref(lam, v)).norm() / v.norm());
+    const Vec3 back = acs::to_ref(to_core(lam), acs::to_body(to_core(lam), v));
+    worst_roundtrip = std::max(worst_roundtrip, (back - v).norm() / v.norm());
+  }
+  EXPECT_LE(worst, 2e-15);
+  EXPECT_LE(worst_roundtrip, 3e-15);
+}
+
+// ---- compose -------------------------------------------------------------------------------
+TEST(CoreQuaternion, ComposeChainsTheMappings) {
+  Rng rng(0x5eed0004);
+  double worst_map = 0.0;
+  double worst_prod = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const TQ ab = rng.unit_quat();
+    const TQ bc = rng.unit_quat();
+    const Vec3 v_A = rng.vec3(-5, 5);
+    const Quat ac = acs::compose(to_core(ab), to_core(bc));
+    // v_C through A→B then B→C, with the test's own sandwich...
+    const Vec3 v_C_two_steps = sandwich_to_body(bc, sandwich_to_body(ab, v_A));
+    // ...equals v_C through the composed Λ_AC.
+    const Vec3 v_C_one_step = sandwich_to_body(from_core(ac), v_A);
+    worst_map = std::max(worst_map, (v_C_two_steps - v_C_one_step).norm() / v_A.norm());
+    worst_prod = std::max(worst_prod, max_abs_diff(from_core(ac), mul(ab, bc)));
+  }
+  EXPECT_LE(worst_map, 4e-15);
+  EXPECT_LE(worst_prod, 1e-15);
+}
+
+// ---- kinematics_rate -----------------------------------------------------------------------
+TEST(CoreQuaternion, KinematicsRateMatchesFiniteDifferenceOfConstantRateMotion) {
+  // Λ(t) = Λ0 ∘ exp(ω t/2) is the exact motion under a constant body rate ω_B^BR.
+  Rng rng(0x5eed0005);
+  const double h = 1e-3;
+  double worst = 0.0;
+  for (int n = 0; n < 200; ++n) {
+    const TQ lam0 = rng.unit_quat();
+    const Vec3 w = rng.unit3() * rng.uni(0.05, 1.5);
+    const double t = rng.uni(-20, 20);
+    auto lam = [&](double tt) { return mul(lam0, exp_half(w, tt)); };
+    // 4th-order central difference, component by component.
+    const TQ a = lam(t - 2 * h), b = lam(t - h), c = lam(t + h), d = lam(t + 2 * h);
+    auto fd = [&](double TQ::*m) { return (a.*m - 8 * (b.*m) + 8 * (c.*m) - d.*m) / (12 * h); };
+    const TQ fd_rate{fd(&TQ::w), fd(&TQ::x), fd(&TQ::y), fd(&TQ::z)};
+    const TQ got = from_core(acs::kinematics_rate(to_core(lam(t)), w));
+    worst = std::max(worst, max_abs_diff(got, fd_rate) / (0.5 * w.norm()));
+  }
+  EXPECT_LE(worst, 1e-10);
+}
+
+// ---- about_z -------------------------------------------------------------------------------
+TEST(CoreQuaternion, AboutZMapsLikeRzOfMinusTheta) {
+  Rng rng(0x5eed0006);
+  const double thetas[] = {0.0, 0.3, -1.1, kPi / 2, kPi, 2.5 * kPi, -7.0, 12345.678};
+  for (double th : thetas) {
+    const Quat q = acs::about_z(th);
+    EXPECT_NEAR(q.w(), std::cos(th / 2), 1e-15);
+    EXPECT_EQ(q.x(), 0.0);
+    EXPECT_EQ(q.y(), 0.0);
+    EXPECT_NEAR(q.z(), std::sin(th / 2), 1e-15);
+    const double c = std::cos(th), s = std::sin(th);
+    for (int n = 0; n < 20; ++n) {
+      const Vec3 v_I = rng.vec3(-1, 1);
+      const Vec3 rz_minus(c * v_I.x() + s * v_I.y(), -s * v_I.x() + c * v_I.y(), v_I.z());
+      EXPECT_LE((sandwich_to_body(from_core(q), v_I) - rz_minus).norm(), 1e-14) << th;
+      EXPECT_LE((acs::to_body(q, v_I) - rz_minus).norm(), 1e-14) << th;
+    }
+  }
+}
+
+// ---- normalize_checked ---------------------------------------------------------------------
+TEST(CoreQuaternion, NormalizeCheckedQuaternion) {
+  Rng rng(0x5eed0007);
+  const double tol = 1e-3;
+  for (int n = 0; n < 200; ++n) {
+    const TQ u = rng.unit_quat();
+    for (double f : {1.0 + 5e-4, 1.0 - 9e-4, 1.0 + 0.999e-3, 1.0}) {
+      Quat q = to_core(scale(u, f));
+      ASSERT_EQ(acs::normalize_checked(q, tol), Status::kOk) << f;
+      EXPECT_NEAR(q.norm(), 1.0, 5e-16);
+      EXPECT_LE(max_abs_diff(from_core(q), u), 5e-16);  // same direction
+    }
+    for (double f : {1.0 + 2e-3, 1.0 - 2e-3, 10.0, 0.0}) {
+      const Quat orig = to_core(scale(u, f));
+      Quat q = orig;
+      EXPECT_EQ(acs::normalize_checked(q, tol), Status::kNotUnit) << f;
+      EXPECT_EQ(q.coeffs(), orig.coeffs());  // left untouched
+    }
+  }
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  for (double b : bad) {
+    for (int c = 0; c < 4; ++c) {
+      Quat q(1, 0, 0, 0);
+      q.coeffs()[c] = b;
+      EXPECT_EQ(acs::normalize_checked(q, tol), Status::kNonFinite);
+    }
+  }
+}
+
+TEST(CoreQuaternion, NormalizeCheckedVector) {
+  Rng rng(0x5eed0008);
+  const double tol = 1e-3;
+  for (int n = 0; n < 200; ++n) {
+    const Vec3 u = rng.unit3();
+    for (double f : {1.0 + 5e-4, 1.0 - 9e-4, 1.0}) {
+      Vec3 v = u * f;
+      ASSERT_EQ(acs::normalize_checked(v, tol), Status::kOk);
+      EXPECT_NEAR(v.norm(), 1.0, 5e-16);
+      EXPECT_LE((v - u).norm(), 5e-16);
+    }
+    for (double f : {1.0 + 2e-3, 1.0 - 2e-3, 0.5, 1e-6}) {
+      const Vec3 orig = u * f;
+      Vec3 v = orig;
+      EXPECT_EQ(acs::normalize_checked(v, tol), Status::kNotUnit) << f;
+      EXPECT_EQ(v, orig);
+    }
+    for (double f : {0.0, 1e-13}) {
+      Vec3 v = u * f;
+      EXPECT_EQ(acs::normalize_checked(v, tol), Status::kZeroVector) << f;
+      // Even with a huge tolerance a zero vector is never "renormalized".
+      Vec3 w = u * f;
+      EXPECT_EQ(acs::normalize_checked(w, 10.0), Status::kZeroVector) << f;
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    Vec3 v = Vec3::UnitX();
+    v[c] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(acs::normalize_checked(v, tol), Status::kNonFinite);
+    v = Vec3::UnitX();
+    v[c] = -std::numeric_limits<double>::infinity();
+    EXPECT_EQ(acs::normalize_checked(v, tol), Status::kNonFinite);
+  }
+}
+
+// ---- angle_between -------------------------------------------------------------------------
+TEST(CoreQuaternion, AngleBetweenAccurateNearZeroAndPi) {
+  Rng rng(0x5eed0009);
+  const double small[] = {0.0, 1e-12, 1e-9, 1e-7, 1e-5, 1e-3};
+  for (int n = 0; n < 100; ++n) {
+    const Vec3 a = rng.unit3();
+    Vec3 m = rng.unit3();
+    m = (m - a * a.dot(m)).normalized();  // unit, perpendicular to a
+    for (double eps : small) {
+      // b at angle eps from a, and c at angle π − eps.
+      const Vec3 b = std::cos(eps) * a + std::sin(eps) * m;
+      const Vec3 c = -std::cos(eps) * a + std::sin(eps) * m;
+      const double ab = acs::angle_between(a, b);
+      const double ac = acs::angle_between(a, c);
+      ASSERT_TRUE(std::isfinite(ab) && std::isfinite(ac));
+      // Absolute accuracy at the level of the rounding of b itself (acos would give ~1e-8).
+      EXPECT_NEAR(ab, eps, 1e-15) << eps;
+      EXPECT_NEAR(ac, kPi - eps, 2e-15) << eps;
+    }
+    // Slightly non-unit inputs (acos of an unclamped dot product would be NaN here).
+    for (double f : {1.0 + 1e-9, 1.0 + 1e-6, 1.0 - 1e-9}) {
+      const double same = acs::angle_between(a * f, a * (2.0 - f));
+      const double opposite = acs::angle_between(a * f, -a * f);
+      ASSERT_TRUE(std::isfinite(same) && std::isfinite(opposite));
+      EXPECT_NEAR(same, 0.0, 1e-15);
+      EXPECT_NEAR(opposite, kPi, 1e-15);
+    }
+  }
+  // Well-conditioned angles against an acos reference.
+  for (int n = 0; n < 1000; ++n) {
+    const Vec3 a = rng.unit3();
+    const Vec3 b = rng.unit3();
+    const double ref = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+    if (ref > 0.1 && ref < kPi - 0.1) {
+      EXPECT_NEAR(acs::angle_between(a, b), ref, 1e-14);
+    }
+  }
+}
+
+}  // namespace
