@@ -27,6 +27,16 @@ option(ACS_BUILD_BENCH "Build the Google Benchmark programs" ${ACS_HOSTED})
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# DDS is for hosted targets (the task, the simulator bridge); a bare-metal build leaves it out.
+if(ACS_HOSTED)
+  option(ACS_WITH_DDS "Build the DDS task, types and bridge" ON)
+else()
+  set(ACS_WITH_DDS OFF)
+endif()
+if(ACS_WITH_DDS)
+  find_package(CycloneDDS 0.10 REQUIRED)
+  add_subdirectory(idl)
+endif()
 add_subdirectory(src)
 if(ACS_BUILD_SIM)
   add_subdirectory(sim)

@@ -4,3 +4,6 @@ find_package(Boost 1.74 REQUIRED)
 # Reference plant (truth model): rigid body + orbit, Boost.Odeint. Target acs::plant.
 add_subdirectory(plant)
 add_subdirectory(engine)
+if(ACS_WITH_DDS)
+  add_subdirectory(bridge)
+endif()

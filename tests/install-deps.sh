@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev     # tests
   libbenchmark-dev valgrind     # benchmarks, instruction counts
   libtomlplusplus-dev libcli11-dev libgeographiclib-dev liberfa-dev gnuplot-nox  # simulator
+  nlohmann-json3-dev            # simulator (summary.json)
   cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)
 )
 

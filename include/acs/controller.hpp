@@ -137,6 +137,9 @@ class Controller {
   Status request_mode(Mode m) noexcept;  // STANDBY, STABILIZE or SAFE
   Status request_reorient(double t1_s, const Vec3& q_B_t1, const Vec3& q_B_dot_t1) noexcept;
   Status set_pointing_axis(const Vec3& e_B) noexcept;
+  // The caller (the task) has had no usable sample for its timeout: latch SAFE now, as if
+  // invalid_steps_to_safe bad steps had been seen. Recovery is the usual one.
+  void declare_input_loss() noexcept;
   Status set_inertial_target(const Vec3& q_I) noexcept;
 
   Mode mode() const noexcept { return active_; }

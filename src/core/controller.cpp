@@ -480,6 +480,19 @@ Status Controller::request_reorient(double t1_s, const Vec3& q_B_t1,
   return Status::kOk;
 }
 
+void Controller::declare_input_loss() noexcept {
+  if (!configured_ || !is_pointing_mode(commanded_)) {
+    return;
+  }
+  valid_streak_ = 0;
+  invalid_streak_ = p_.invalid_steps_to_safe;
+  if (!fault_safe_) {
+    fault_safe_ = true;
+    active_ = Mode::kSafe;
+    ++counters_.safe_entries;
+  }
+}
+
 Status Controller::set_pointing_axis(const Vec3& e_B) noexcept {
   if (!configured_) {
     return Status::kNotInitialized;

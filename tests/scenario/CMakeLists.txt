@@ -1,5 +1,9 @@
 # In-process scenario tests: the flight controller against the reference plant.
-acs_add_gtest(test_examples SOURCES test_examples.cpp
-  LIBS acs::sim_engine acs::task_config LABELS scenario)
+# Example 1 and 2 set-ups shared with the integration tests.
+add_library(acs_test_examples STATIC ../support/examples.cpp)
+target_link_libraries(acs_test_examples PUBLIC acs::sim_engine acs::task_config GTest::gtest)
+target_compile_definitions(acs_test_examples PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+acs_add_gtest(test_examples SOURCES test_examples.cpp LIBS acs_test_examples LABELS scenario)
 target_compile_definitions(test_examples PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 acs_add_gtest(test_closed_loop SOURCES test_closed_loop.cpp LIBS acs::sim_engine LABELS scenario)

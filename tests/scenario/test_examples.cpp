@@ -7,39 +7,14 @@
 
 #include "acs_sim/inprocess_port.hpp"
 #include "acs_sim/simulation.hpp"
+#include "../support/examples.hpp"
 #include "task/config.hpp"
 
 namespace {
 
 using acs::sim::Vec3;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-acs::task::TaskConfig load(const std::string& name) {
-  acs::task::TaskConfig cfg;
-  acs::task::ConfigError err;
-  const std::string path = std::string(ACS_SOURCE_DIR) + "/config/" + name;
-  EXPECT_TRUE(acs::task::load_task_config(path.c_str(), cfg, err)) << err.message;
-  return cfg;
-}
-
-// Example 1's initial data (paper, items 2–6).
-acs::sim::SimulationConfig example1_sim(const acs::task::TaskConfig& task) {
-  acs::sim::SimulationConfig c;
-  c.name = "example1";
-  c.plant.J_B = Vec3(195.0, 121.0, 189.0).asDiagonal();
-  acs::sim::KeplerElements el{7028.0e3, 0.001, 1.439897, 1.523599, 0.0, 1.23};
-  acs::sim::kepler_to_cartesian(el, c.plant.mu, c.initial.r_I_m, c.initial.v_I_m_s);
-  c.initial.lambda_IB = acs::sim::Quat(0.670900566645541, -0.077273729904976,
-                                       -0.1628015368791540, -0.719316939833235);
-  c.initial.omega_BI_B = Vec3(0.0, 0.001, 0.0);
-  c.target.kind = acs::sim::TargetSpec::Kind::kGroundStation;
-  c.target.lat_rad = 45.0 * kDeg;
-  c.target.lon_rad = 60.0 * kDeg;
-  c.e_B = task.controller.e_B;
-  c.control_period_s = 1.0 / task.executive.rate_hz;
-  c.duration_s = 1500.0;
-  return c;
-}
+using acs::test::example1;
+using acs::test::example2;
 
 struct RunResult {
   acs::sim::Summary summary;
@@ -67,8 +42,8 @@ RunResult run(const acs::sim::SimulationConfig& sc, const acs::task::TaskConfig&
 }
 
 TEST(Example1, PointsTheAntennaAtTheGroundStation) {
-  const acs::task::TaskConfig task = load("acs.toml");
-  const RunResult r = run(example1_sim(task), task);
+  const acs::task::TaskConfig task = acs::test::load_task_config_or_fail("acs.toml");
+  const RunResult r = run(example1(task), task);
   const acs::sim::Summary& s = r.summary;
   std::printf("Example 1: psi0 %.6f deg, final %.3e deg, settle %.1f s, max torque %.4f N m, "
               "energy %.4f\n",
@@ -82,21 +57,10 @@ TEST(Example1, PointsTheAntennaAtTheGroundStation) {
 }
 
 TEST(Example2, ReachesTheTerminalDirectionAtT1) {
-  const acs::task::TaskConfig task = load("acs-example2.toml");
-  acs::sim::SimulationConfig sc = example1_sim(task);
-  sc.name = "example2";
-  sc.target.kind = acs::sim::TargetSpec::Kind::kInertialDirection;
-  sc.target.q_I = task.controller.guidance.q_I;
+  const acs::task::TaskConfig task = acs::test::load_task_config_or_fail("acs-example2.toml");
+  const acs::sim::SimulationConfig sc = example2(task);
   const Vec3 q0(-0.162161484770419, 0.635129976541619, -0.755191078969618);
   const Vec3 qd0 = Vec3(0.296186315679564, -0.828484883752114, -0.760371266945204) * 1e-4;
-  sc.initial.omega_BI_B = qd0.cross(q0);  // ERRATA: smallest rate consistent with q̇_B(t0)
-  acs::sim::TimedCommand cmd;
-  cmd.t_s = 0.0;
-  cmd.kind = acs::sim::TimedCommand::Kind::kReorient;
-  cmd.t1_s = 1000.0;
-  cmd.q_B_t1 = Vec3(0.25, 0.433012701892219, -0.866025403784439);
-  cmd.q_B_dot_t1 = Vec3::Zero();
-  sc.commands.push_back(cmd);
   const RunResult r = run(sc, task);
   const acs::sim::Summary& s = r.summary;
   std::printf("Example 2: psi0 %.6f deg, terminal %.3e deg, final %.3e deg, max torque %.4f N m, "

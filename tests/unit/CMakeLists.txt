@@ -6,3 +6,6 @@ acs_add_gtest(test_core_math
   SOURCES test_core_quaternion.cpp test_core_vector_model.cpp test_core_guidance.cpp
           test_core_reorientation.cpp test_core_limits.cpp
   LIBS acs::core)
+
+# --- plant (sim) ---
+acs_add_gtest(test_plant SOURCES test_plant.cpp LIBS acs::plant)

@@ -153,6 +153,26 @@ TEST(CoreQuaternion, ToRefMatchesExplicitSandwichAndInvertsToBody) {
   EXPECT_LE(worst_roundtrip, 3e-15);
 }
 
+// ---- body_from_ref_matrix -----------------------------------------------------------------
+TEST(CoreQuaternion, BodyFromRefMatrixIsTheMatrixOfTheSandwich) {
+  Rng rng(0x5eed000a);
+  double worst = 0.0, worst_orth = 0.0;
+  for (int n = 0; n < 2000; ++n) {
+    const TQ lam = rng.unit_quat();
+    const acs::Mat3 c = acs::body_from_ref_matrix(to_core(lam));
+    for (int i = 0; i < 3; ++i) {
+      // Column i is the image of the i-th basis vector of R under v_B = Λ̃ v_R Λ.
+      worst = std::max(worst, (c.col(i) - sandwich_to_body(lam, Vec3::Unit(i))).norm());
+    }
+    const Vec3 v = rng.vec3(-3, 3);
+    worst = std::max(worst, (c * v - sandwich_to_body(lam, v)).norm() / v.norm());
+    worst_orth = std::max(worst_orth, (c * c.transpose() - acs::Mat3::Identity()).norm());
+    EXPECT_NEAR(c.determinant(), 1.0, 1e-14);
+  }
+  EXPECT_LE(worst, 3e-15);
+  EXPECT_LE(worst_orth, 6e-15);
+}
+
 // ---- compose -------------------------------------------------------------------------------
 TEST(CoreQuaternion, ComposeChainsTheMappings) {
   Rng rng(0x5eed0004);
@@ -278,6 +298,38 @@ TEST(CoreQuaternion, NormalizeCheckedVector) {
     v = Vec3::UnitX();
     v[c] = -std::numeric_limits<double>::infinity();
     EXPECT_EQ(acs::normalize_checked(v, tol), Status::kNonFinite);
+  }
+}
+
+// ---- all_finite ----------------------------------------------------------------------------
+TEST(CoreQuaternion, AllFiniteDetectsNaNAndInfOnly) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double finite[] = {0.0, -0.0, 1.0, -1e308, std::numeric_limits<double>::max(),
+                           std::numeric_limits<double>::denorm_min(),
+                           -std::numeric_limits<double>::min()};
+  for (double f : finite) {
+    EXPECT_TRUE(acs::all_finite(Vec3(f, 1, -f))) << f;
+    EXPECT_TRUE(acs::all_finite(Quat(f, f, 0.5, -f))) << f;
+    acs::Mat3 m = acs::Mat3::Constant(f);
+    EXPECT_TRUE(acs::all_finite(m)) << f;
+  }
+  for (double b : {nan, inf, -inf, -nan}) {
+    for (int i = 0; i < 3; ++i) {
+      Vec3 v(1, 2, 3);
+      v[i] = b;
+      EXPECT_FALSE(acs::all_finite(v)) << i;
+    }
+    for (int i = 0; i < 4; ++i) {
+      Quat q(1, 0, 0, 0);
+      q.coeffs()[i] = b;
+      EXPECT_FALSE(acs::all_finite(q)) << i;
+    }
+    for (int i = 0; i < 9; ++i) {
+      acs::Mat3 m = acs::Mat3::Identity();
+      m(i / 3, i % 3) = b;
+      EXPECT_FALSE(acs::all_finite(m)) << i;
+    }
   }
 }
 

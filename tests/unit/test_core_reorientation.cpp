@@ -332,13 +332,11 @@ TEST(CoreReorientation, NearAntipodalIsRepairedWithViaPoint) {
       const Vec3 pred = tau_b + (tau_b - tau_a) * ((t - lo) / dt);
       return (at(p, t).tau - pred).norm() < 0.01 * max_tau_jump;
     };
-    const double lo0 = lo;
     for (int it = 0; it < 80 && hi - lo > 0; ++it) {
       const double mid = 0.5 * (lo + hi);
       if (mid <= lo || mid >= hi) break;
       if (on_left_line(mid)) lo = mid; else hi = mid;
     }
-    (void)lo0;
     const double tv = hi;
     const PlanPoint l = at(p, lo), r = at(p, hi);
     EXPECT_LE(hi - lo, 1e-12 * T);

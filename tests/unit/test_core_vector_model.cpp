@@ -38,7 +38,6 @@ struct TQ {
   double y = 0.0;
   double z = 0.0;
 };
-TQ from_core(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 Quat to_core(const TQ& q) { return Quat(q.w, q.x, q.y, q.z); }
 TQ pure(const Vec3& v) { return {0.0, v[0], v[1], v[2]}; }
 Vec3 vec(const TQ& q) { return Vec3(q.x, q.y, q.z); }
@@ -211,14 +210,29 @@ TEST(CoreUnitVector, RejectsZeroAndNonFiniteInputsAndLeavesOutputUntouched) {
 }
 
 // Contract check: for any FINITE input the function either reports an error or returns a
-// unit q and finite derivatives. (Eigen's norm() is sqrt(squaredNorm()), which overflows for
-// components above ~1.3e154.)
-TEST(CoreUnitVector, LargeFiniteInputNeverReturnsOkWithNonUnitDirection) {
-  acs::UnitVectorMotion m;
-  const Status st = acs::unit_vector_motion(Vec3(1e200, 0, 0), Vec3::Zero(), Vec3::Zero(), m);
-  if (st == Status::kOk) {
-    EXPECT_NEAR(m.q.norm(), 1.0, 1e-12) << "q = " << m.q.transpose() << " returned with kOk";
-    EXPECT_TRUE(m.q_dot.allFinite() && m.q_ddot.allFinite());
+// unit q and finite derivatives. Eigen's norm()/squaredNorm() overflow for components above
+// ~1.3e154 (sqrt(DBL_MAX)); the core then returns kOk with q = 0, or with NaN/Inf in q̈.
+TEST(CoreUnitVector, LargeFiniteInputNeverReturnsOkWithNonUnitOrNonFiniteOutput) {
+  struct Case {
+    const char* what;
+    Vec3 xi, xi_dot, xi_ddot;
+  };
+  const Case cases[] = {
+      {"xi = (1e200, 0, 0)", Vec3(1e200, 0, 0), Vec3::Zero(), Vec3::Zero()},
+      {"xi = (1e155, 1e155, 0)", Vec3(1e155, 1e155, 0), Vec3::Zero(), Vec3::Zero()},
+      {"xi_dot = (0, 1e160, 0)", Vec3(1, 0, 0), Vec3(0, 1e160, 0), Vec3::Zero()},
+  };
+  for (const Case& c : cases) {
+    acs::UnitVectorMotion m;
+    const Status st = acs::unit_vector_motion(c.xi, c.xi_dot, c.xi_ddot, m);
+    if (st == Status::kOk) {
+      EXPECT_NEAR(m.q.norm(), 1.0, 1e-12)
+          << c.what << ": q = " << m.q.transpose() << " returned with kOk";
+      EXPECT_TRUE(m.q_dot.allFinite() && m.q_ddot.allFinite() && std::isfinite(m.delta) &&
+                  std::isfinite(m.delta_dot))
+          << c.what << ": q_dot = " << m.q_dot.transpose() << ", q_ddot = "
+          << m.q_ddot.transpose() << ", delta = " << m.delta << " returned with kOk";
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 // the applied torque goes to zero. Ideal by default (no limit, no lag, 1 s timeout).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "acs_sim/plant.hpp"
@@ -24,6 +25,8 @@ class Actuator {
 
   bool timed_out() const { return timed_out_; }
   std::uint64_t timeouts() const { return timeouts_; }
+  // The lag output at the end of the last apply() interval (= the start of the next one).
+  const Vec3& lag_state() const { return state_; }
 
  private:
   ActuatorConfig config_{};

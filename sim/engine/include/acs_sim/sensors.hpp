@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <deque>
 #include <random>
+#include <string>
 
 #include "acs_sim/sample.hpp"
 
@@ -94,6 +95,10 @@ class SensorSuite {
     SensorTiming timing{};
     double next_update_s = 0.0;
     bool valid = false;
+    // Update schedule anchor_s + n / rate_hz, counted from the channel's first update (an
+    // integer count, so the schedule does not drift with accumulated rounding).
+    bool started = false;
+    double anchor_s = 0.0;
   };
   const TruthSnapshot& delayed(double latency_s) const;
   bool due(Channel& c, double t_s);

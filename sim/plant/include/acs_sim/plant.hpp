@@ -97,8 +97,9 @@ class Plant {
   Plant() = default;
 
   // Validates and stores the configuration and the initial state (the quaternion is
-  // normalized; its norm must be within 1e-6 of 1). On failure returns false, writes a reason
-  // to *error (if non-null) and leaves the plant unconfigured.
+  // normalized; its norm must be within 1e-6 of 1; J_B is stored symmetrized, ½(J + Jᵀ)).
+  // On failure returns false, writes a reason to *error (if non-null) and leaves the plant
+  // unconfigured.
   bool configure(const PlantConfig& config, const PlantState& initial, std::string* error);
   bool configured() const { return configured_; }
 
@@ -126,7 +127,7 @@ class Plant {
   // Acceleration relative to G, in G: C_GI a_I − ω×(ω×r_G) − 2 ω×v_G, ω = (0, 0, θ̇).
   Vec3 a_G_truth() const;
 
-  double rotational_energy() const;   // ½ ωᵀ J ω, J
+  double rotational_energy() const;   // ½ ωᵀ J ω, J (joules)
   Vec3 angular_momentum_B() const;    // J ω, body axes
   Vec3 angular_momentum_I() const;    // Λ_IB ∘ (J ω) ∘ Λ̃_IB, inertial axes
 

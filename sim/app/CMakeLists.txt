@@ -1,0 +1,7 @@
+# acs_sim: the simulator's command line (CLI11). Telemetry CSV, summary.json (nlohmann/json),
+# plots through gnuplot run as a child process.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+add_executable(acs_sim main.cpp outputs.cpp plots.cpp)
+target_link_libraries(acs_sim PRIVATE acs::sim_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(acs_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -1,0 +1,183 @@
+#include "outputs.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "acs/controller.hpp"
+#include "acs/status.hpp"
+
+namespace acs::sim::app {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// %.17g through std::to_chars (specified as printf's conversion, several times faster).
+void put(std::string& b, double v) {
+  char tmp[40];
+  const auto r = std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::general, 17);
+  b.append(tmp, r.ptr);
+}
+void put(std::string& b, std::uint64_t v) {
+  char tmp[24];
+  const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+  b.append(tmp, r.ptr);
+}
+void put3(std::string& b, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) {
+    b += ',';
+    put(b, v[i]);
+  }
+}
+
+}  // namespace
+
+const char* telemetry_header() {
+  return "step,t_s,psi_deg,"
+         "omega_BI_B_x,omega_BI_B_y,omega_BI_B_z,"
+         "torque_B_x,torque_B_y,torque_B_z,"
+         "torque_cmd_B_x,torque_cmd_B_y,torque_cmd_B_z,"
+         "q_B_x,q_B_y,q_B_z,"
+         "qhat_B_x,qhat_B_y,qhat_B_z,qhat_err_deg,"
+         "mode,status,saturated,clipped,reply_received,time_to_go_s";
+}
+
+TelemetryWriter::~TelemetryWriter() {
+  if (f_ != nullptr) {
+    std::fclose(f_);
+  }
+}
+
+bool TelemetryWriter::open(const std::string& path, const ActuatorConfig& actuator,
+                           std::string& why) {
+  f_ = std::fopen(path.c_str(), "wb");
+  if (f_ == nullptr) {
+    why = path + ": cannot create: " + std::strerror(errno);
+    return false;
+  }
+  limit_ = actuator.torque_limit_Nm;
+  buf_.reserve(1 << 20);
+  buf_ = telemetry_header();
+  buf_ += '\n';
+  return true;
+}
+
+void TelemetryWriter::write(const StepRecord& r) {
+  std::string& b = buf_;
+  put(b, r.step);
+  b += ',';
+  put(b, r.t_s);
+  b += ',';
+  put(b, r.psi_deg);
+  put3(b, r.omega_BI_B);
+  put3(b, r.torque_applied_B_Nm);
+  put3(b, r.torque_command_B_Nm);
+  put3(b, r.q_B);
+  if (r.qhat_valid) {
+    put3(b, r.qhat_B);
+    b += ',';
+    put(b, std::atan2(r.q_B.cross(r.qhat_B).norm(), r.q_B.dot(r.qhat_B)) * kRadToDeg);
+  } else {
+    b += ",,,,";
+  }
+  b += ',';
+  if (r.reply_received) {
+    b += acs::to_string(static_cast<acs::Mode>(r.mode));
+    b += ',';
+    b += acs::to_string(static_cast<acs::Status>(r.status));
+  } else {
+    b += ',';
+  }
+  const bool clipped = r.reply_received &&
+                       (r.torque_command_B_Nm.cwiseAbs() - limit_).maxCoeff() > 0.0;
+  b += r.saturated ? ",1" : ",0";
+  b += clipped ? ",1" : ",0";
+  b += r.reply_received ? ",1," : ",0,";
+  put(b, r.time_to_go_s);
+  b += '\n';
+  ++rows_;
+  if (b.size() > (1u << 20) - 1024) {
+    flush();
+  }
+}
+
+void TelemetryWriter::flush() {
+  if (f_ != nullptr && !buf_.empty()) {
+    write_error_ = write_error_ || std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size();
+  }
+  buf_.clear();
+}
+
+bool TelemetryWriter::close(std::string& why) {
+  flush();
+  if (f_ == nullptr) {
+    return true;
+  }
+  const bool ok = std::fclose(f_) == 0 && !write_error_;
+  f_ = nullptr;
+  if (!ok) {
+    why = "telemetry.csv: write error";
+  }
+  return ok;
+}
+
+bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summary& s,
+                   const SensorCounters& sensors, const RunInfo& info, std::string& why) {
+  using json = nlohmann::ordered_json;
+  const SimulationConfig& c = spec.sim;
+  json j;
+  j["scenario"] = s.scenario;
+  j["scenario_file"] = spec.path;
+  j["controller"] = info.controller;
+  j["controller_config"] = spec.controller_config_path;
+  j["seed"] = c.seed;
+  j["duration_s"] = c.duration_s;
+  j["control_period_s"] = c.control_period_s;
+  j["theta0_rad"] = c.plant.theta0_rad;
+  j["theta0_source"] = spec.theta0_source;
+  j["psi_threshold_deg"] = c.psi_threshold_deg;
+  j["psi0_deg"] = s.psi0_deg;
+  j["psi_final_deg"] = s.psi_final_deg;
+  j["settled"] = s.settled;
+  j["settle_time_s"] = s.settled ? json(s.settle_time_s) : json(nullptr);
+  j["max_torque_Nm"] = s.max_torque_Nm;
+  j["torque_energy"] = s.torque_energy;
+  j["has_terminal"] = s.has_terminal;
+  j["terminal_error_deg"] = s.has_terminal ? json(s.terminal_error_deg) : json(nullptr);
+  j["steps"] = s.steps;
+  j["replies_missing"] = s.replies_missing;
+  j["saturated_steps"] = s.saturated_steps;
+  j["commands_refused"] = s.commands_refused;
+  j["actuator_timeouts"] = s.actuator_timeouts;
+  j["simulated_s"] = s.simulated_s;
+  j["wall_s"] = info.wall_s;
+  j["sim_speed"] = info.wall_s > 0.0 ? json(s.simulated_s / info.wall_s) : json(nullptr);
+  j["status"] = info.status;
+  j["telemetry_rows"] = info.rows;
+  j["sensors"] = {
+      {"samples", sensors.samples},
+      {"gyro_dropouts", sensors.gyro_dropouts},
+      {"star_tracker_dropouts", sensors.star_tracker_dropouts},
+      {"direction_dropouts", sensors.direction_dropouts},
+      {"direction_out_of_fov", sensors.direction_out_of_fov},
+      {"navigation_dropouts", sensors.navigation_dropouts},
+  };
+  j["warnings"] = spec.warnings;
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) {
+    why = path + ": cannot create: " + std::strerror(errno);
+    return false;
+  }
+  f << j.dump(2) << '\n';
+  f.close();
+  if (!f) {
+    why = path + ": write error";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace acs::sim::app

@@ -1,0 +1,51 @@
+// acs_sim outputs: telemetry.csv (one row per control step) and summary.json.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "acs_sim/scenario.hpp"
+#include "acs_sim/simulation.hpp"
+
+namespace acs::sim::app {
+
+// The CSV columns, in order (the header line). Numbers are written as printf's %.17g (exact
+// round trip); an empty field means "not available" (q̂_B when no plan is active, mode and
+// status when no reply arrived). Same scenario and seed ⇒ byte-identical file.
+const char* telemetry_header();
+
+class TelemetryWriter {
+ public:
+  TelemetryWriter() = default;
+  TelemetryWriter(const TelemetryWriter&) = delete;
+  TelemetryWriter& operator=(const TelemetryWriter&) = delete;
+  ~TelemetryWriter();
+
+  bool open(const std::string& path, const ActuatorConfig& actuator, std::string& why);
+  void write(const StepRecord& r);
+  bool close(std::string& why);  // flushes; false on a write error
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  void flush();
+  std::FILE* f_ = nullptr;
+  std::string buf_;
+  Vec3 limit_ = Vec3::Constant(1e9);
+  std::uint64_t rows_ = 0;
+  bool write_error_ = false;
+};
+
+struct RunInfo {
+  std::string controller = "in-process";
+  std::string out_dir;
+  double wall_s = 0.0;
+  std::string status = "ok";  // "ok" or "failed: reason"
+  std::uint64_t rows = 0;
+};
+
+// summary.json: the engine's Summary (settle_time_s and terminal_error_deg null when not
+// meaningful), the seed, and where everything came from.
+bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summary& s,
+                   const SensorCounters& sensors, const RunInfo& info, std::string& why);
+
+}  // namespace acs::sim::app

@@ -1,0 +1,168 @@
+// acs_task: the attitude-controller task.
+//   acs_task --config FILE [--domain N] [--lockstep] [--check-config]
+// Exit codes: 0 clean stop, 1 runtime failure (bus), 2 bad command line or configuration.
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "task/config.hpp"
+#include "task/dds_io.hpp"
+#include "task/executive.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void usage(std::FILE* f) {
+  std::fprintf(f,
+               "usage: acs_task --config FILE [--domain N] [--lockstep] [--check-config]\n"
+               "  --config FILE    task configuration (TOML), validated whole before start\n"
+               "  --domain N       DDS domain id 0..232 (overrides [dds] domain_id)\n"
+               "  --lockstep       step on each new sample with the sample's time (the\n"
+               "                   simulator owns time) instead of the fixed-rate clock\n"
+               "  --check-config   validate the configuration and exit (0 valid, 2 not)\n"
+               "  --alloc-probe-warmup N  (tests) count heap allocations on the control\n"
+               "                   thread after N cycles; needs a probe build\n"
+               "Environment: CYCLONEDDS_URI selects the DDS configuration.\n");
+}
+
+bool parse_uint(const char* s, unsigned long max, unsigned long& out) {
+  if (s == nullptr || *s == '\0') {
+    return false;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long v = std::strtoul(s, &end, 10);
+  if (errno != 0 || *end != '\0' || v > max || s[0] == '-') {
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* config_path = nullptr;
+  bool lockstep = false;
+  bool check_only = false;
+  bool have_domain = false;
+  unsigned long domain = 0;
+  unsigned long probe_warmup = 0;
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (std::strcmp(a, "--config") == 0 && has_value) {
+      config_path = argv[++i];
+    } else if (std::strcmp(a, "--domain") == 0 && has_value) {
+      if (!parse_uint(argv[++i], 232, domain)) {
+        std::fprintf(stderr, "acs_task: --domain: expected an integer 0..232, got '%s'\n", argv[i]);
+        return 2;
+      }
+      have_domain = true;
+    } else if (std::strcmp(a, "--alloc-probe-warmup") == 0 && has_value) {
+      if (!parse_uint(argv[++i], 1000000000UL, probe_warmup)) {
+        std::fprintf(stderr, "acs_task: --alloc-probe-warmup: expected a count, got '%s'\n", argv[i]);
+        return 2;
+      }
+    } else if (std::strcmp(a, "--lockstep") == 0) {
+      lockstep = true;
+    } else if (std::strcmp(a, "--check-config") == 0) {
+      check_only = true;
+    } else if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
+      usage(stdout);
+      return 0;
+    } else {
+      std::fprintf(stderr, "acs_task: unknown or incomplete argument '%s'\n", a);
+      usage(stderr);
+      return 2;
+    }
+  }
+  if (config_path == nullptr) {
+    std::fprintf(stderr, "acs_task: --config FILE is required\n");
+    usage(stderr);
+    return 2;
+  }
+
+  // Init: everything that allocates happens here, before the control loop.
+  static acs::task::TaskConfig cfg;
+  static acs::task::ConfigError err;
+  if (!acs::task::load_task_config(config_path, cfg, err)) {
+    std::fprintf(stderr, "acs_task: %s\n", err.message);
+    return 2;
+  }
+  if (have_domain) {
+    cfg.dds.domain_id = static_cast<std::uint32_t>(domain);
+  }
+  if (check_only) {
+    std::printf("acs_task: %s: configuration valid (rate %g Hz, guidance %s, mode %s)\n",
+                config_path, cfg.executive.rate_hz, acs::to_string(cfg.controller.guidance.kind),
+                acs::to_string(cfg.controller.initial_mode));
+    return 0;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  static acs::task::DdsIo io;
+  char dds_err[256];
+  if (!io.open(acs::task::DdsIo::Role::kController, cfg.dds.domain_id, cfg.dds, dds_err,
+               sizeof dds_err)) {
+    std::fprintf(stderr, "acs_task: %s\n", dds_err);
+    return 1;
+  }
+  static acs::task::Executive exec;
+  if (!exec.init(cfg, io)) {
+    std::fprintf(stderr, "acs_task: controller refused the configuration\n");
+    return 2;
+  }
+  exec.set_alloc_probe_warmup(probe_warmup);
+
+  if (cfg.executive.mlockall && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::fprintf(stderr, "acs_task: warning: mlockall not permitted (%s); running unlocked\n",
+                 std::strerror(errno));
+  }
+  if (cfg.executive.realtime_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = cfg.executive.realtime_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      std::fprintf(stderr, "acs_task: warning: SCHED_FIFO %d not permitted (%s)\n",
+                   cfg.executive.realtime_priority, std::strerror(errno));
+    }
+  }
+  std::fprintf(stderr, "acs_task: running %s on domain %u (%s)\n",
+               lockstep ? "lockstep" : "realtime", cfg.dds.domain_id, config_path);
+  std::fflush(stderr);
+
+  const int rc = lockstep ? exec.run_lockstep(g_stop) : exec.run_realtime(g_stop);
+
+  exec.publish_zero_torque();
+  const acs::task::TaskHealth& h = exec.health();
+  std::fprintf(stderr,
+               "acs_task: stopped: cycles %llu, slips %llu, max exec %lld ns, received %llu, "
+               "stale %llu, rejected %llu, out of order %llu, missing %llu, commands %llu/%llu, "
+               "link losses %llu\n",
+               static_cast<unsigned long long>(h.cycles),
+               static_cast<unsigned long long>(h.cycle_slips),
+               static_cast<long long>(h.max_exec_ns),
+               static_cast<unsigned long long>(h.samples_received),
+               static_cast<unsigned long long>(h.samples_stale),
+               static_cast<unsigned long long>(h.samples_rejected),
+               static_cast<unsigned long long>(h.samples_out_of_order),
+               static_cast<unsigned long long>(h.samples_missing),
+               static_cast<unsigned long long>(h.commands_accepted),
+               static_cast<unsigned long long>(h.commands_rejected),
+               static_cast<unsigned long long>(h.link_losses));
+  io.close();
+  return rc;
+}
