@@ -1,3 +1,11 @@
-# DDS types: idlc generates C (acs.c / acs.h) into the build tree.
-idlc_generate(TARGET acs_idl FILES acs.idl DEFAULT_EXTENSIBILITY final)
+# DDS types: idlc generates C (acs.c / acs.h) into the build tree. Cyclone's idlc_generate
+# gives an INTERFACE library whose sources would be compiled into every consumer; wrap them in
+# one static library instead, so each type descriptor is defined once.
+idlc_generate(TARGET acs_idl_generated FILES acs.idl DEFAULT_EXTENSIBILITY final)
+get_target_property(_acs_idl_sources acs_idl_generated INTERFACE_SOURCES)
+get_target_property(_acs_idl_includes acs_idl_generated INTERFACE_INCLUDE_DIRECTORIES)
+add_library(acs_idl STATIC ${_acs_idl_sources})
+add_dependencies(acs_idl acs_idl_generated_generate)
+target_include_directories(acs_idl PUBLIC ${_acs_idl_includes})
+target_link_libraries(acs_idl PUBLIC CycloneDDS::ddsc)
 add_library(acs::idl ALIAS acs_idl)

@@ -7,3 +7,6 @@ add_subdirectory(engine)
 if(ACS_WITH_DDS)
   add_subdirectory(bridge)
 endif()
+# Scenario files → SimulationConfig (acs::sim_scenario) and the acs_sim command line.
+add_subdirectory(scenario)
+add_subdirectory(app)

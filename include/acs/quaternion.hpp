@@ -50,7 +50,9 @@ bool all_finite(const Vec3& v) noexcept;
 bool all_finite(const Quat& q) noexcept;
 bool all_finite(const Mat3& m) noexcept;
 
-// Angle between two unit vectors (rad), acos argument clamped to [-1, 1].
+// Angle between two unit vectors (rad) as atan2(‖a×b‖, a·b): accurate near 0 and π, where
+// acos loses digits, and never outside [0, π]. A non-finite input (or an overflow) gives π,
+// the worst case, so a bad value never reads as "pointed".
 double angle_between(const Vec3& a_unit, const Vec3& b_unit) noexcept;
 
 }  // namespace acs

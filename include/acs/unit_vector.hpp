@@ -19,7 +19,9 @@ struct UnitVectorMotion {
 // left unchanged. Callers with physical units choose their own larger threshold.
 inline constexpr double kMinDirectionNorm = 1e-12;
 
-// q, q̇, q̈ of q = ξ/‖ξ‖ from ξ, ξ̇, ξ̈ (any consistent units).
+// q, q̇, q̈ of q = ξ/‖ξ‖ from ξ, ξ̇, ξ̈ (any consistent units). kNonFinite for a NaN/Inf
+// input, kZeroVector for ‖ξ‖ below kMinDirectionNorm, kOutOfRange where finite inputs
+// overflow (‖ξ‖ or a product not finite); out is left unchanged on every error.
 Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddot,
                           UnitVectorMotion& out) noexcept;
 

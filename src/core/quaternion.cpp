@@ -88,7 +88,7 @@ double angle_between(const Vec3& a_unit, const Vec3& b_unit) noexcept {
   const double s = a_unit.cross(b_unit).norm();
   const double c = a_unit.dot(b_unit);
   if (!std::isfinite(s) || !std::isfinite(c)) {
-    return 0.0;
+    return 3.14159265358979323846;  // undefined: report the worst case, never "aligned"
   }
   return std::atan2(s, c);
 }

@@ -1,5 +1,7 @@
 #include "acs/unit_vector.hpp"
 
+#include <cmath>
+
 #include "acs/quaternion.hpp"
 
 namespace acs {
@@ -23,6 +25,9 @@ Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddo
   if (!(delta >= kMinDirectionNorm)) {
     return Status::kZeroVector;
   }
+  if (!std::isfinite(delta)) {
+    return Status::kOutOfRange;  // ‖ξ‖ overflows (components beyond ~1e154)
+  }
   const Vec3 q = xi / delta;
   const double delta_dot = q.dot(xi_dot);
   // (A1): q̇ = −q × (q × ξ̇/δ)
@@ -31,6 +36,9 @@ Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddo
   const Vec3 q_ddot =
       perpendicular_part(q, xi_ddot / delta - (2.0 * delta_dot / (delta * delta)) * xi_dot) -
       q_dot.squaredNorm() * q;
+  if (!all_finite(q) || !all_finite(q_dot) || !all_finite(q_ddot) || !std::isfinite(delta_dot)) {
+    return Status::kOutOfRange;  // finite inputs whose products overflow
+  }
   out.q = q;
   out.q_dot = q_dot;
   out.q_ddot = q_ddot;

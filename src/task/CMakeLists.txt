@@ -9,12 +9,13 @@ add_library(acs_task_gate STATIC sample_gate.cpp)
 target_include_directories(acs_task_gate PUBLIC ${PROJECT_SOURCE_DIR}/src)
 
 if(ACS_WITH_DDS)
+  find_package(Threads REQUIRED)
   # DDS adapter and executive, shared by the task and the simulator's bridge.
-  add_library(acs_task_dds STATIC dds_io.cpp executive.cpp)
+  add_library(acs_task_dds STATIC dds_io.cpp executive.cpp health_publisher.cpp)
   add_library(acs::task_dds ALIAS acs_task_dds)
   target_include_directories(acs_task_dds PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(acs_task_dds PUBLIC acs::core acs_task_config acs_task_gate acs::idl
-                        CycloneDDS::ddsc)
+                        CycloneDDS::ddsc Threads::Threads)
 
   add_executable(acs_task main.cpp)
   target_link_libraries(acs_task PRIVATE acs_task_dds)

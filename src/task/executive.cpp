@@ -81,7 +81,15 @@ bool Executive::init(const TaskConfig& cfg, DdsIo& io) noexcept {
   have_command_counter_ = false;
   last_valid_rx_ns_ = now_ns();  // the never-received timer starts now
   last_health_ns_ = last_valid_rx_ns_;
-  return controller_.configure(cfg.controller).status == Status::kOk;
+  if (controller_.configure(cfg.controller).status != Status::kOk) {
+    return false;
+  }
+  return health_pub_.start(io);  // the telemetry thread is created here, at init
+}
+
+void Executive::shutdown() noexcept {
+  publish_health();
+  health_pub_.stop();
 }
 
 void Executive::handle_commands() noexcept {
@@ -215,7 +223,7 @@ void Executive::publish_health() noexcept {
   h.link_ok = health_.link_ok;
   h.psi_rad = out_.psi_rad;
   h.time_to_go_s = out_.time_to_go_s;
-  (void)io_->write_health(h);
+  health_pub_.submit(h);
   last_health_ns_ = now_ns();
   cycles_at_last_health_ = health_.cycles;
 }

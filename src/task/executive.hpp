@@ -18,6 +18,7 @@
 #include "task/config.hpp"
 #include "task/dds_io.hpp"
 #include "task/health.hpp"
+#include "task/health_publisher.hpp"
 #include "task/sample_gate.hpp"
 
 namespace acs::task {
@@ -42,6 +43,8 @@ class Executive {
 
   // Publishes a zero torque marked SAFE (on shutdown).
   void publish_zero_torque() noexcept;
+  // Publishes a last health snapshot and stops the telemetry thread.
+  void shutdown() noexcept;
 
   const TaskHealth& health() const noexcept { return health_; }
   const Controller& controller() const noexcept { return controller_; }
@@ -61,6 +64,7 @@ class Executive {
 
   TaskConfig cfg_{};
   DdsIo* io_ = nullptr;
+  HealthPublisher health_pub_{};
   Controller controller_{};
   SampleGate gate_{};
   TaskHealth health_{};

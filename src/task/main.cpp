@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
   }
   static acs::task::Executive exec;
   if (!exec.init(cfg, io)) {
-    std::fprintf(stderr, "acs_task: controller refused the configuration\n");
+    std::fprintf(stderr, "acs_task: controller refused the configuration, or the telemetry "
+                         "thread could not be started\n");
     return 2;
   }
   exec.set_alloc_probe_warmup(probe_warmup);
@@ -147,6 +148,7 @@ int main(int argc, char** argv) {
   const int rc = lockstep ? exec.run_lockstep(g_stop) : exec.run_realtime(g_stop);
 
   exec.publish_zero_torque();
+  exec.shutdown();
   const acs::task::TaskHealth& h = exec.health();
   std::fprintf(stderr,
                "acs_task: stopped: cycles %llu, slips %llu, max exec %lld ns, received %llu, "

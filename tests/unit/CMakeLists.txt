@@ -6,6 +6,12 @@ acs_add_gtest(test_core_math
   SOURCES test_core_quaternion.cpp test_core_vector_model.cpp test_core_guidance.cpp
           test_core_reorientation.cpp test_core_limits.cpp
   LIBS acs::core)
+# odeint's Fehlberg 7(8) stepper trips a false -Wuninitialized in g++ 12 (its internal arrays
+# are copied before first use); the test uses it as an independent integrator.
+target_compile_options(test_core_math PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 
 # --- plant (sim) ---
 acs_add_gtest(test_plant SOURCES test_plant.cpp LIBS acs::plant)
+
+# --- simulator sensor and actuator models ---
+acs_add_gtest(test_sim_models SOURCES test_sensors.cpp test_actuator.cpp LIBS acs::sim_engine)

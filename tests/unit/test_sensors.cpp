@@ -105,7 +105,7 @@ TruthSnapshot indexed_truth(int k, double t_s) {
   const double a = 0.01 * k;  // attitude angle about a fixed axis
   const Vec3 axis = Vec3(1.0, 2.0, 2.0) / 3.0;
   tr.lambda_IB = Quat(Eigen::AngleAxisd(a, axis));
-  tr.omega_BI_B = Vec3(double(k), -double(k), 0.5);
+  tr.omega_BI_B = Vec3(double(k), -1.0 - double(k), 0.5);  // no −0.0 (0 + −0.0 = +0.0 bitwise)
   tr.r_G_m = Vec3(7.0e6 + k, 1.0, 2.0);
   tr.v_G_m_s = Vec3(1.0, 7.5e3 + k, 3.0);
   tr.q_B = Vec3(std::cos(a), std::sin(a), 0.0);
@@ -452,11 +452,14 @@ TEST(SensorsStarTracker, SingleAxisNoiseStaysOnThatBodyAxis) {
     ASSERT_LT(std::fabs(d.y()), 1e-13) << k;
     max_z = std::fmax(max_z, std::fabs(d.z()));
     // The same error seen on a body vector: v_B,meas = Λ̃_meas v_I Λ_meas is v_B rotated by −δθ_z
-    // about body z (a frame rotation), i.e. R_z(δθ)ᵀ v_B.
+    // about body z (a frame rotation), i.e. R_z(δθ)ᵀ v_B, with the exact angle
+    // δθ_z = 2 atan2(δλ_z, δλ0) (d.z() = 2 sin(δθ/2) differs from it by δθ³/24 ≈ 1e-12).
+    const Quat dq = tr.lambda_IB.conjugate() * m.lambda_IB;
+    const double angle_z = 2.0 * std::atan2(dq.z(), dq.w());
     const Vec3 v_I = Vec3(0.3, -0.5, 0.8).normalized();
     const Vec3 v_B = tr.lambda_IB.conjugate() * v_I;
     const Vec3 v_Bm = m.lambda_IB.conjugate() * v_I;
-    const Vec3 expect = Eigen::AngleAxisd(-d.z(), Vec3::UnitZ()) * v_B;
+    const Vec3 expect = Eigen::AngleAxisd(-angle_z, Vec3::UnitZ()) * v_B;
     ASSERT_LT((v_Bm - expect).norm(), 1e-12) << k;
   }
   EXPECT_GT(max_z, 3.0e-4);  // noise is really there (P(all 2000 |δθ| < σ) ≈ 0.68^2000)

@@ -170,7 +170,6 @@ bool DdsPort::wait_for_ack(std::uint64_t counter, double timeout_s, bool& accept
 
 bool DdsPort::command(const TimedCommand& cmd) {
   acs_msg_ModeCommand m{};
-  m.counter = ++command_counter_;
   switch (cmd.kind) {
     case TimedCommand::Kind::kStandby: m.kind = acs_msg_MODE_STANDBY; break;
     case TimedCommand::Kind::kStabilize: m.kind = acs_msg_MODE_STABILIZE; break;
@@ -180,6 +179,11 @@ bool DdsPort::command(const TimedCommand& cmd) {
   m.t1_s = cmd.t1_s;
   put(cmd.q_B_t1, m.q_B_t1);
   put(cmd.q_B_dot_t1, m.q_B_dot_t1);
+  return command_raw(m);
+}
+
+bool DdsPort::command_raw(acs_msg_ModeCommand m) {
+  m.counter = ++command_counter_;
   take_health();  // the baseline for "accepted"
   io_.write_mode_command(m);
   ++stats_.commands_sent;

@@ -42,8 +42,11 @@ Vec3 Actuator::apply(double t_s, double dt_s, bool command_received, const Vec3&
     state_ = commanded_;
     return commanded_;
   }
-  const double a = std::exp(-dt_s / T);
-  const Vec3 mean = commanded_ + (state_ - commanded_) * (T / dt_s) * (1.0 - a);
+  const double x = dt_s / T;
+  const double a = std::exp(-x);
+  // Interval mean weight (T/Δt)(1 − e^{−Δt/T}), with expm1: 1 − e^{−x} cancels for Δt ≪ T.
+  const double w = -std::expm1(-x) / x;
+  const Vec3 mean = commanded_ + (state_ - commanded_) * w;
   state_ = commanded_ + (state_ - commanded_) * a;
   return mean;
 }

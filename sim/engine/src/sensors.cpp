@@ -1,6 +1,7 @@
 #include "acs_sim/sensors.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace acs::sim {
@@ -77,12 +78,14 @@ bool SensorSuite::configure(const SensorConfig& c, std::uint64_t seed, double co
   history_.clear();
   max_latency_s_ = std::fmax(std::fmax(c.gyro.timing.latency_s, c.star_tracker.timing.latency_s),
                              std::fmax(c.direction.timing.latency_s, c.navigation.timing.latency_s));
-  gyro_ = Channel{c.gyro.timing, 0.0, false};
-  star_ = Channel{c.star_tracker.timing, 0.0, false};
-  dir_ = Channel{c.direction.timing, 0.0, false};
-  nav_ = Channel{c.navigation.timing, 0.0, false};
+  gyro_ = Channel{c.gyro.timing, 0.0, false, false, 0.0};
+  star_ = Channel{c.star_tracker.timing, 0.0, false, false, 0.0};
+  dir_ = Channel{c.direction.timing, 0.0, false, false, 0.0};
+  nav_ = Channel{c.navigation.timing, 0.0, false, false, 0.0};
   gyro_bias_ = c.gyro.bias_rad_s;
-  last_gyro_update_s_ = 0.0;
+  // No gyro update yet: the bias walks from the first update on, whatever the epoch of the
+  // first sample (a scenario need not start at t = 0).
+  last_gyro_update_s_ = std::numeric_limits<double>::quiet_NaN();
   held_ = SensorSample{};
   sequence_ = 0;
   counters_ = SensorCounters{};
@@ -99,17 +102,27 @@ const TruthSnapshot& SensorSuite::delayed(double latency_s) const {
   return history_.front();  // before the scenario had run for the latency: the initial truth
 }
 
+// Update schedule: a channel's first update is at its first sample (anchor), the n-th after it
+// at the first control step with t >= anchor + n / rate_hz. n is recomputed from the time, not
+// accumulated by adding periods: that sum's rounding drifts past the tolerance within hours
+// (e.g. 5 Hz at 10 Hz control slipped one step after 2.75 h) and put updates off the grid.
 bool SensorSuite::due(Channel& c, double t_s) {
-  if (c.timing.rate_hz <= 0.0) {
+  constexpr double kTol = 1e-9;
+  const double rate = c.timing.rate_hz;
+  if (rate <= 0.0) {
     return true;
   }
-  if (t_s + 1e-9 < c.next_update_s) {
+  if (!c.started) {
+    c.started = true;
+    c.anchor_s = t_s;
+  } else if (t_s + kTol < c.next_update_s) {
     return false;
   }
-  const double period = 1.0 / c.timing.rate_hz;
-  while (c.next_update_s <= t_s + 1e-9) {
-    c.next_update_s += period;
+  double n = std::floor((t_s + kTol - c.anchor_s) * rate) + 1.0;
+  while (c.anchor_s + n / rate <= t_s + kTol) {  // guards the rounding of the floor
+    n += 1.0;
   }
+  c.next_update_s = c.anchor_s + n / rate;
   return true;
 }
 
@@ -130,7 +143,8 @@ SensorSample SensorSuite::sample(const TruthSnapshot& truth) {
   if (due(gyro_, t)) {
     const TruthSnapshot& tr = delayed(config_.gyro.timing.latency_s);
     const GyroConfig& g = config_.gyro;
-    if (g.bias_walk_sigma_rad_s_sqrt_s > 0.0 && t > last_gyro_update_s_) {
+    if (g.bias_walk_sigma_rad_s_sqrt_s > 0.0 && std::isfinite(last_gyro_update_s_) &&
+        t > last_gyro_update_s_) {
       const double s = g.bias_walk_sigma_rad_s_sqrt_s * std::sqrt(t - last_gyro_update_s_);
       gyro_bias_ += s * Vec3(normal_(rng_), normal_(rng_), normal_(rng_));
     }
@@ -185,7 +199,9 @@ SensorSample SensorSuite::sample(const TruthSnapshot& truth) {
     held_.q_B = q;
     held_.q_B_valid = in_fov && !dropped;
     counters_.direction_out_of_fov += in_fov ? 0 : 1;
-    counters_.direction_dropouts += dropped ? 1 : 0;
+    // Each invalid update is counted once: out of the field of view, else as a dropout (the
+    // dropout draw is made either way, so the random sequence does not depend on geometry).
+    counters_.direction_dropouts += (in_fov && dropped) ? 1 : 0;
   }
 
   if (due(nav_, t)) {

@@ -538,7 +538,11 @@ void read_all(const toml::table& root, const std::string& source, const std::str
   if (cp.is_relative()) {
     cp = std::filesystem::path(base_dir.empty() ? "." : base_dir) / cp;
   }
-  spec.controller_config_path = cp.lexically_normal().string();
+  {
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(cp, ec);
+    spec.controller_config_path = (ec ? cp : abs).lexically_normal().string();
+  }
   {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(spec.controller_config_path, ec)) {
@@ -825,8 +829,15 @@ void read_all(const toml::table& root, const std::string& source, const std::str
         if (ctl_ok) {
           const acs::Status st = ctl->request_reorient(tc.t1_s, tc.q_B_t1, tc.q_B_dot_t1);
           if (st != acs::Status::kOk) {
+            std::string hint;
+            if (st == acs::Status::kOutOfRange) {
+              hint = " (|q_B_dot_t1| = " + fmt_g(tc.q_B_dot_t1.norm(), 6) +
+                     " 1/s exceeds the controller's planner.max_rate_per_s = " +
+                     fmt_g(cp_params.planner.max_rate, 6) + ")";
+            }
             fail_at(cm.where(), cm.path(),
-                    std::string("REORIENT rejected by the controller: ") + acs::to_string(st));
+                    std::string("REORIENT rejected by the controller: ") + acs::to_string(st) +
+                        hint);
           }
         }
       }

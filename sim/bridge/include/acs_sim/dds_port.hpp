@@ -46,6 +46,9 @@ class DdsPort final : public ControllerPort {
   bool open(const DdsPortConfig& cfg, std::string* error);
   void exchange(const SensorSample& sample, TorqueReply& reply) override;
   bool command(const TimedCommand& cmd) override;
+  // Sends a ModeCommand as given (its counter is set here) and waits for the task's answer:
+  // true if accepted. For tests and operator tools that send kinds TimedCommand lacks.
+  bool command_raw(acs_msg_ModeCommand m);
   // Waits briefly for a final ControllerHealth (for the summary).
   void drain_health(double wait_s);
   const DdsPortStats& stats() const { return stats_; }

@@ -1,0 +1,284 @@
+// acs_sim: runs a scenario (config/scenarios/*.toml) against the flight controller and writes
+// telemetry.csv, summary.json and plots. Exit codes: 0 ok, 2 bad input (scenario,
+// controller configuration, command line), 1 runtime failure.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "acs_sim/inprocess_port.hpp"
+#include "acs_sim/scenario.hpp"
+#include "acs_sim/simulation.hpp"
+#include "outputs.hpp"
+#include "plots.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitBadInput = 2;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Progress on stderr (only on a terminal): simulated time, %, speed × real time.
+class Progress {
+ public:
+  Progress(bool enabled, std::string name, double total_s)
+      : enabled_(enabled), name_(std::move(name)), total_s_(total_s) {}
+
+  void update(double t_s, std::uint64_t step) {
+    if (!enabled_ || (step & 63u) != 0) {
+      return;
+    }
+    const auto now = Clock::now();
+    if (now - last_ < std::chrono::milliseconds(100)) {
+      return;
+    }
+    last_ = now;
+    draw(t_s);
+  }
+  void finish(double t_s) {
+    if (!enabled_) {
+      return;
+    }
+    draw(t_s);
+    std::fputs("\n", stderr);
+  }
+
+ private:
+  void draw(double t_s) {
+    const double frac = total_s_ > 0.0 ? std::fmin(1.0, std::fmax(0.0, t_s / total_s_)) : 1.0;
+    const int width = 30;
+    const int filled = static_cast<int>(std::lround(frac * width));
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.append(static_cast<std::size_t>(width - filled), '.');
+    const double wall = seconds_since(start_);
+    const double speed = wall > 0.0 ? t_s / wall : 0.0;
+    std::fprintf(stderr, "\r%s [%s] %5.1f %%  t = %.1f / %.1f s  x%.0f real time   ",
+                 name_.c_str(), bar.c_str(), 100.0 * frac, t_s, total_s_, speed);
+    std::fflush(stderr);
+  }
+
+  bool enabled_;
+  std::string name_;
+  double total_s_;
+  Clock::time_point start_ = Clock::now();
+  Clock::time_point last_{};
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "acs_sim: runs a scenario against the attitude controller (the flight code, in process) "
+      "and the reference plant.\nWrites telemetry.csv, summary.json and the plots psi.png, "
+      "rates.png, q_B.png, torque.png into the output directory.",
+      "acs_sim"};
+  std::string scenario_path;
+  double duration_s = 0.0;
+  std::string out_dir;
+  std::uint64_t seed = 0;
+  bool quiet = false;
+  bool no_plots = false;
+  std::string controller = "in-process";
+  std::string psi_scale = "both";
+
+  app.add_option("--scenario", scenario_path, "Scenario file (TOML), e.g. config/scenarios/example1.toml")
+      ->required()
+      ->type_name("FILE");
+  CLI::Option* duration_opt =
+      app.add_option("--duration", duration_s,
+                     "Simulated time in seconds; overrides [scenario] duration_s")
+          ->type_name("S")
+          ->check(CLI::PositiveNumber);
+  app.add_option("--out", out_dir,
+                 "Output directory (created if missing); default out/<scenario name>")
+      ->type_name("DIR");
+  CLI::Option* seed_opt =
+      app.add_option("--seed", seed, "Seed of the sensor noise generator; overrides [scenario] seed")
+          ->type_name("N");
+  app.add_flag("--quiet,-q", quiet,
+               "No progress bar and no summary on stdout (errors and warnings still go to stderr)");
+  app.add_flag("--no-plots", no_plots, "Do not run gnuplot (no PNG files)");
+  app.add_option("--controller", controller,
+                 "Where the controller runs: in-process (built), dds-lockstep and dds-realtime "
+                 "(not built yet)")
+      ->type_name("MODE")
+      ->check(CLI::IsMember({"in-process", "dds-lockstep", "dds-realtime"}))
+      ->capture_default_str();
+  app.add_option("--psi-scale", psi_scale, "Y axis of psi.png: both (linear and log panels), linear, log")
+      ->type_name("SCALE")
+      ->check(CLI::IsMember({"both", "linear", "log"}))
+      ->capture_default_str();
+  app.footer(
+      "Outputs: telemetry.csv (one row per control step, %.17g numbers; byte-identical for the "
+      "same scenario and seed), summary.json, psi.png, rates.png, q_B.png, torque.png, plots.gp "
+      "(the gnuplot script) and gnuplot.log.\n"
+      "Exit status: 0 ok; 2 bad input (scenario, controller configuration or command line: "
+      "reported as FILE:LINE:COLUMN: key: reason, before anything runs); 1 runtime failure.");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadInput;
+  }
+
+  if (controller != "in-process") {
+    std::fprintf(stderr,
+                 "acs_sim: --controller %s: not built yet (only in-process is available in this "
+                 "build)\n",
+                 controller.c_str());
+    return kExitBadInput;
+  }
+
+  acs::sim::ScenarioSpec spec;
+  std::string error;
+  if (!acs::sim::load_scenario(scenario_path, spec, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return kExitBadInput;
+  }
+  for (const std::string& w : spec.warnings) {
+    std::fprintf(stderr, "acs_sim: warning: %s: %s\n", scenario_path.c_str(), w.c_str());
+  }
+  if (duration_opt->count() > 0) {
+    spec.sim.duration_s = duration_s;
+  }
+  if (seed_opt->count() > 0) {
+    spec.sim.seed = seed;
+  }
+  if (out_dir.empty()) {
+    out_dir = "out/" + spec.name;
+  }
+
+  acs::sim::InProcessPort port;
+  if (!port.configure(spec.task.controller)) {
+    std::fprintf(stderr, "%s: the controller rejects this configuration\n",
+                 spec.controller_config_path.c_str());
+    return kExitBadInput;
+  }
+  auto sim = std::make_unique<acs::sim::Simulation>();
+  if (!sim->configure(spec.sim, port, &error)) {
+    std::fprintf(stderr, "acs_sim: %s: %s\n", scenario_path.c_str(), error.c_str());
+    return kExitBadInput;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "acs_sim: %s: cannot create the output directory: %s\n",
+                 out_dir.c_str(), ec.message().c_str());
+    return kExitRuntime;
+  }
+  acs::sim::app::TelemetryWriter csv;
+  if (!csv.open(out_dir + "/telemetry.csv", spec.sim.actuator, error)) {
+    std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
+    return kExitRuntime;
+  }
+
+  // The run.
+  acs::sim::app::RunInfo info;
+  info.controller = controller;
+  info.out_dir = out_dir;
+  Progress progress(!quiet && ::isatty(STDERR_FILENO) != 0, spec.name, spec.sim.duration_s);
+  const Clock::time_point t0 = Clock::now();
+  double t_last = 0.0;
+  try {
+    while (!sim->done()) {
+      const acs::sim::StepRecord& r = sim->step();
+      csv.write(r);
+      t_last = r.t_s;
+      progress.update(r.t_s, r.step);
+    }
+  } catch (const std::exception& ex) {
+    info.status = std::string("failed: ") + ex.what();
+  }
+  info.wall_s = seconds_since(t0);
+  progress.finish(t_last);
+  info.rows = csv.rows();
+  int rc = info.status == "ok" ? kExitOk : kExitRuntime;
+  if (!csv.close(error)) {
+    std::fprintf(stderr, "acs_sim: %s/%s\n", out_dir.c_str(), error.c_str());
+    rc = kExitRuntime;
+  }
+  const acs::sim::Summary s = sim->summary();
+  if (!acs::sim::app::write_summary(out_dir + "/summary.json", spec, s, sim->sensors().counters(),
+                                    info, error)) {
+    std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
+    rc = kExitRuntime;
+  }
+  if (rc != kExitOk && info.status != "ok") {
+    std::fprintf(stderr, "acs_sim: %s: run %s at t = %.3f s\n", spec.name.c_str(),
+                 info.status.c_str(), t_last);
+  }
+
+  // Plots.
+  std::vector<std::string> pngs;
+  if (!no_plots) {
+    acs::sim::app::PlotRequest pr;
+    pr.out_dir = out_dir;
+    pr.scenario = spec.name;
+    pr.psi_threshold_deg = spec.sim.psi_threshold_deg;
+    for (const acs::sim::TimedCommand& c : spec.sim.commands) {
+      if (c.kind == acs::sim::TimedCommand::Kind::kReorient && c.t_s <= spec.sim.duration_s) {
+        pr.has_plan = true;
+        if (c.t1_s <= spec.sim.duration_s) {
+          pr.t1_s.push_back(c.t1_s);
+        }
+      }
+    }
+    const double lim = spec.sim.actuator.torque_limit_Nm.maxCoeff();
+    pr.torque_limit_Nm = lim < 1e6 ? lim : 0.0;
+    pr.psi_scale = psi_scale == "linear" ? acs::sim::app::PsiScale::kLinear
+                   : psi_scale == "log"  ? acs::sim::app::PsiScale::kLog
+                                         : acs::sim::app::PsiScale::kBoth;
+    std::string msg;
+    switch (acs::sim::app::make_plots(pr, pngs, msg)) {
+      case acs::sim::app::PlotResult::kOk: break;
+      case acs::sim::app::PlotResult::kSkipped:
+        std::fprintf(stderr, "acs_sim: warning: %s\n", msg.c_str());
+        break;
+      case acs::sim::app::PlotResult::kFailed:
+        std::fprintf(stderr, "acs_sim: plots: %s\n", msg.c_str());
+        rc = kExitRuntime;
+        break;
+    }
+  }
+
+  if (!quiet) {
+    const double speed = info.wall_s > 0.0 ? s.simulated_s / info.wall_s : 0.0;
+    std::printf("%s: %llu steps, %.1f s simulated in %.3f s wall (%.0f simulated s per wall s)%s\n",
+                spec.name.c_str(), static_cast<unsigned long long>(s.steps), s.simulated_s,
+                info.wall_s, speed, info.status == "ok" ? "" : (" -- " + info.status).c_str());
+    std::printf("  psi0          %.6f deg\n", s.psi0_deg);
+    std::printf("  final psi     %.3e deg\n", s.psi_final_deg);
+    std::printf("  settle time   %s (psi stays below %g deg)\n",
+                s.settled ? fmt("%.1f s", s.settle_time_s).c_str() : "not settled",
+                spec.sim.psi_threshold_deg);
+    std::printf("  peak torque   %.6g N m (saturated steps %llu, energy %.6g N^2 m^2 s)\n",
+                s.max_torque_Nm, static_cast<unsigned long long>(s.saturated_steps),
+                s.torque_energy);
+    std::printf("  terminal err  %s\n",
+                s.has_terminal ? fmt("%.3e deg at t1", s.terminal_error_deg).c_str()
+                               : "none (no REORIENT ending in the run)");
+    std::printf("  outputs       %s/ (telemetry.csv, summary.json%s)\n", out_dir.c_str(),
+                pngs.empty() ? "" : ", psi.png, rates.png, q_B.png, torque.png");
+  }
+  return rc;
+}
