@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -12,9 +13,40 @@
 #include <fstream>
 #include <sstream>
 
+#include "outputs.hpp"
+
 namespace acs::sim::app {
 
 namespace {
+
+// Column names in the script are written @name@ and replaced by their 1-based numbers here:
+// gnuplot is about three times faster with column numbers than with columnhead names. An @
+// that does not start a known @name@ (enhanced text uses @) is kept.
+std::string resolve_columns(const std::string& script) {
+  std::vector<std::string> cols;
+  std::stringstream hs(telemetry_header());
+  for (std::string c; std::getline(hs, c, ',');) {
+    cols.push_back(c);
+  }
+  std::string out;
+  std::size_t i = 0;
+  while (i < script.size()) {
+    if (script[i] == '@') {
+      const std::size_t j = script.find('@', i + 1);
+      if (j != std::string::npos) {
+        const std::string name = script.substr(i + 1, j - i - 1);
+        const auto it = std::find(cols.begin(), cols.end(), name);
+        if (it != cols.end()) {
+          out += std::to_string(it - cols.begin() + 1);
+          i = j + 1;
+          continue;
+        }
+      }
+    }
+    out += script[i++];
+  }
+  return out;
+}
 
 // Enhanced-text safe: the scenario name may hold '_' (a subscript in enhanced mode).
 std::string plain(const std::string& s) {
@@ -86,11 +118,11 @@ std::string script(const PlotRequest& r) {
   const std::string psi_title = "set title '" + name + ": pointing error Ψ(t) = ∠(q_B, goal) (eq. 60)'\n";
   const std::string lin =
       "set ylabel 'Ψ (deg)'\nunset logscale y\nset format y '%g'\n"
-      "plot f using 't_s':'psi_deg' with lines ls 1 title 'Ψ'\n";
+      "plot f using @t_s@:@psi_deg@ with lines ls 1 title 'Ψ'\n";
   const std::string log =
       std::string("set ylabel 'Ψ (deg), log scale'\nset logscale y\nset format y '10^{%L}'\n")
-      + "plot f using 't_s':'psi_deg' with lines ls 1 title 'Ψ', \\\n" +
-      (r.has_plan ? std::string("     f using 't_s':'qhat_err_deg' with lines ls 2 title '∠(q_B, q̂_B): "
+      + "plot f using @t_s@:@psi_deg@ with lines ls 1 title 'Ψ', \\\n" +
+      (r.has_plan ? std::string("     f using @t_s@:@qhat_err_deg@ with lines ls 2 title '∠(q_B, q̂_B): "
                     "tracking error', \\\n")
                   : std::string()) +
       "     " + thr + " with lines ls 20 title sprintf('threshold %g°', " + thr + ")\n";
@@ -109,9 +141,9 @@ std::string script(const PlotRequest& r) {
   s << "\nset output 'rates.png'\n"
        "set title '" << name << ": angular rate ω@_B^{BI} (truth)'\n"
        "set ylabel 'ω (mrad/s)'\n"
-       "plot f using 't_s':(1e3*column('omega_BI_B_x')) with lines ls 1 title 'ω_x', \\\n"
-       "     f using 't_s':(1e3*column('omega_BI_B_y')) with lines ls 2 title 'ω_y', \\\n"
-       "     f using 't_s':(1e3*column('omega_BI_B_z')) with lines ls 3 title 'ω_z'\n";
+       "plot f using @t_s@:(1e3*$@omega_BI_B_x@) with lines ls 1 title 'ω_x', \\\n"
+       "     f using @t_s@:(1e3*$@omega_BI_B_y@) with lines ls 2 title 'ω_y', \\\n"
+       "     f using @t_s@:(1e3*$@omega_BI_B_z@) with lines ls 3 title 'ω_z'\n";
 
   // Target direction and plan.
   s << "\nset output 'q_B.png'\n"
@@ -121,14 +153,14 @@ std::string script(const PlotRequest& r) {
     << "set ylabel 'component (unit vector in B)'\n"
        "set yrange [-1.05:1.05]\n"
     << t1_marks
-    << "plot f using 't_s':'q_B_x' with lines ls 1 title 'q_{B,x}', \\\n"
-       "     f using 't_s':'q_B_y' with lines ls 2 title 'q_{B,y}', \\\n"
-       "     f using 't_s':'q_B_z' with lines ls 3 title 'q_{B,z}'";
+    << "plot f using @t_s@:@q_B_x@ with lines ls 1 title 'q_{B,x}', \\\n"
+       "     f using @t_s@:@q_B_y@ with lines ls 2 title 'q_{B,y}', \\\n"
+       "     f using @t_s@:@q_B_z@ with lines ls 3 title 'q_{B,z}'";
   if (r.has_plan) {
     s << ", \\\n"
-         "     f using 't_s':'qhat_B_x' with lines ls 11 title 'q̂_{B,x}', \\\n"
-         "     f using 't_s':'qhat_B_y' with lines ls 12 title 'q̂_{B,y}', \\\n"
-         "     f using 't_s':'qhat_B_z' with lines ls 13 title 'q̂_{B,z}'";
+         "     f using @t_s@:@qhat_B_x@ with lines ls 11 title 'q̂_{B,x}', \\\n"
+         "     f using @t_s@:@qhat_B_y@ with lines ls 12 title 'q̂_{B,y}', \\\n"
+         "     f using @t_s@:@qhat_B_z@ with lines ls 13 title 'q̂_{B,z}'";
   }
   s << "\nset autoscale y\nunset arrow\nunset label\n";
 
@@ -136,12 +168,12 @@ std::string script(const PlotRequest& r) {
   s << "\nset output 'torque.png'\n"
        "set title '" << name << ": control torque M_u, applied (solid) and commanded (dashed)'\n"
        "set ylabel 'torque (mN·m)'\n"
-       "plot f using 't_s':(1e3*column('torque_B_x')) with lines ls 1 title 'M_x', \\\n"
-       "     f using 't_s':(1e3*column('torque_B_y')) with lines ls 2 title 'M_y', \\\n"
-       "     f using 't_s':(1e3*column('torque_B_z')) with lines ls 3 title 'M_z', \\\n"
-       "     f using 't_s':(1e3*column('torque_cmd_B_x')) with lines ls 11 title 'cmd_x', \\\n"
-       "     f using 't_s':(1e3*column('torque_cmd_B_y')) with lines ls 12 title 'cmd_y', \\\n"
-       "     f using 't_s':(1e3*column('torque_cmd_B_z')) with lines ls 13 title 'cmd_z'";
+       "plot f using @t_s@:(1e3*$@torque_B_x@) with lines ls 1 title 'M_x', \\\n"
+       "     f using @t_s@:(1e3*$@torque_B_y@) with lines ls 2 title 'M_y', \\\n"
+       "     f using @t_s@:(1e3*$@torque_B_z@) with lines ls 3 title 'M_z', \\\n"
+       "     f using @t_s@:(1e3*$@torque_cmd_B_x@) with lines ls 11 title 'cmd_x', \\\n"
+       "     f using @t_s@:(1e3*$@torque_cmd_B_y@) with lines ls 12 title 'cmd_y', \\\n"
+       "     f using @t_s@:(1e3*$@torque_cmd_B_z@) with lines ls 13 title 'cmd_z'";
   if (r.torque_limit_Nm > 0.0) {
     const std::string l = num(1e3 * r.torque_limit_Nm);
     s << ", \\\n     " << l << " with lines ls 20 title 'actuator limit', -" << l
@@ -162,7 +194,7 @@ PlotResult make_plots(const PlotRequest& req, std::vector<std::string>& written,
   const std::string gp = req.out_dir + "/plots.gp";
   {
     std::ofstream f(gp, std::ios::binary | std::ios::trunc);
-    f << script(req);
+    f << resolve_columns(script(req));
     if (!f) {
       message = gp + ": cannot write";
       return PlotResult::kFailed;

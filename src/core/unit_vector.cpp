@@ -36,7 +36,9 @@ Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddo
   const Vec3 q_ddot =
       perpendicular_part(q, xi_ddot / delta - (2.0 * delta_dot / (delta * delta)) * xi_dot) -
       q_dot.squaredNorm() * q;
-  if (!all_finite(q) || !all_finite(q_dot) || !all_finite(q_ddot) || !std::isfinite(delta_dot)) {
+  // q is finite once δ is; an overflow in q̇ propagates into q̈ through ‖q̇‖², so checking q̈
+  // and δ̇ covers every output.
+  if (!all_finite(q_ddot) || !std::isfinite(delta_dot)) {
     return Status::kOutOfRange;  // finite inputs whose products overflow
   }
   out.q = q;

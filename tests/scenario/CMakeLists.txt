@@ -7,3 +7,14 @@ target_compile_definitions(acs_test_examples PRIVATE ACS_SOURCE_DIR="${PROJECT_S
 acs_add_gtest(test_examples SOURCES test_examples.cpp LIBS acs_test_examples LABELS scenario)
 target_compile_definitions(test_examples PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 acs_add_gtest(test_closed_loop SOURCES test_closed_loop.cpp LIBS acs::sim_engine LABELS scenario)
+
+# Scenario loader (no command line) and acs_sim end to end through its command line.
+acs_add_gtest(test_scenario_loader SOURCES test_scenario_loader.cpp
+  LIBS acs::sim_scenario LABELS scenario)
+target_compile_definitions(test_scenario_loader PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(nlohmann_json 3.2 REQUIRED)
+acs_add_gtest(test_scenario_cli SOURCES test_scenario_cli.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS scenario)
+target_compile_definitions(test_scenario_cli PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ACS_SIM_EXE="$<TARGET_FILE:acs_sim>")
+add_dependencies(test_scenario_cli acs_sim)

@@ -1,0 +1,53 @@
+// The raw Cyclone DDS baseline for the loopback round trip: takes each SensorSample and
+// answers at once with a TorqueCommand carrying its sequence number — the same types, QoS,
+// topics and DdsIo code as acs_task, without the executive and the controller. Run it in
+// place of acs_task and the simulator's lockstep round trip is the middleware's own.
+//   dds_echo --domain N     (CYCLONEDDS_URI as for acs_task; SIGINT/SIGTERM stop it)
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "task/dds_io.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  unsigned long domain = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--domain") == 0 && i + 1 < argc) {
+      domain = std::strtoul(argv[++i], nullptr, 10);
+    } else {
+      std::fprintf(stderr, "usage: dds_echo --domain N\n");
+      return 2;
+    }
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  acs::task::DdsIo io;
+  char err[256];
+  if (!io.open(acs::task::DdsIo::Role::kController, static_cast<std::uint32_t>(domain),
+               acs::task::DdsConfig{}, err, sizeof err)) {
+    std::fprintf(stderr, "dds_echo: %s\n", err);
+    return 1;
+  }
+  static acs_msg_SensorSample in[acs::task::DdsIo::kMaxTake];
+  std::uint64_t seq = 0;
+  while (!g_stop.load()) {
+    io.wait_for_data(100'000'000LL);
+    const int n = io.take_samples(in, acs::task::DdsIo::kMaxTake);
+    for (int i = 0; i < n; ++i) {
+      acs_msg_TorqueCommand out{};
+      out.sequence_number = ++seq;
+      out.sample_sequence = in[i].sequence_number;
+      out.t_ns = in[i].t_ns;
+      io.write_torque(out);
+    }
+  }
+  std::fprintf(stderr, "dds_echo: answered %llu samples\n", static_cast<unsigned long long>(seq));
+  return 0;
+}
