@@ -24,6 +24,9 @@ endif()
 option(ACS_BUILD_TESTS "Build the GoogleTest suites" ${ACS_HOSTED})
 option(ACS_BUILD_SIM "Build the plant simulator (host tool)" ${ACS_HOSTED})
 option(ACS_BUILD_BENCH "Build the Google Benchmark programs" ${ACS_HOSTED})
+# tests/target: the Controller::step test vectors — the host check in a hosted build, the
+# Cortex-M7 program (run under qemu-system-arm) in a bare-metal one.
+option(ACS_BUILD_TARGET_TESTS "Build the target test vectors (tests/target)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -44,4 +47,8 @@ endif()
 if(ACS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ACS_BUILD_TARGET_TESTS AND NOT ACS_HOSTED)
+  enable_testing()
+  add_subdirectory(tests/target)
 endif()

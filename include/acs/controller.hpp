@@ -16,6 +16,8 @@
 //              automatically after `valid_steps_to_recover` good steps (to the commanded
 //              mode; a manoeuvre whose t1 is still ahead is replanned from the current state,
 //              otherwise the controller holds q_B(t1)).
+//              Before SAFE latches, a step whose inputs are unusable repeats the last
+//              pointing torque (zero-order hold) rather than kick the rate damping in.
 #pragma once
 
 #include <cstdint>
@@ -62,6 +64,9 @@ struct ControllerParams {
   double min_orbit_radius_m = 6.2e6;
   double max_orbit_radius_m = 5.0e7;
   double max_speed_m_s = 2.0e4;
+  // A navigation sample flagged invalid (no fix) is bridged for up to this long by
+  // extrapolating the last fix with the rotating-frame two-body model (48); 0 = off.
+  double nav_hold_s = 2.0;
   double antipodal_cone_rad = 0.0872664625997165;  // 5°: escape target used within this cone
   std::uint32_t invalid_steps_to_safe = 5;
   std::uint32_t valid_steps_to_recover = 5;
@@ -121,6 +126,8 @@ struct ControllerCounters {
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_rejected = 0;
   std::uint64_t antipodal_escapes = 0;  // steps that used the escape target
+  std::uint64_t nav_extrapolated = 0;   // steps that used an extrapolated navigation fix
+  std::uint64_t torque_holds = 0;       // unusable steps that repeated the last torque
 };
 
 class Controller {
@@ -161,12 +168,14 @@ class Controller {
     bool attitude_ok = false;
     bool q_B_ok = false;
     bool nav_ok = false;
+    bool nav_extrapolated = false;
+    Vec3 r_G_m = Vec3::Zero();
+    Vec3 v_G_m_s = Vec3::Zero();
     Status first_error = Status::kOk;
   };
 
   void sanitize(const ControllerInputs& in, Sanitized& s) noexcept;
-  Status pointing_state(const ControllerInputs& in, const Sanitized& s, VectorState& vs,
-                        double& range_m) const noexcept;
+  Status pointing_state(const Sanitized& s, VectorState& vs, double& range_m) const noexcept;
   Status start_plan(double t_s, const VectorState& vs) noexcept;
   Vec3 safe_torque(const Sanitized& s) const noexcept;
   Vec3 stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
@@ -184,6 +193,12 @@ class Controller {
   bool have_last_time_ = false;
   std::int64_t last_t_ns_ = 0;
   bool escape_latched_ = false;
+  bool have_nav_ = false;               // last valid navigation fix, for nav_hold_s
+  double nav_t_s_ = 0.0;
+  Vec3 nav_r_G_m_ = Vec3::Zero();
+  Vec3 nav_v_G_m_s_ = Vec3::Zero();
+  bool have_hold_torque_ = false;       // last pointing torque, for the zero-order hold
+  Vec3 hold_torque_B_Nm_ = Vec3::Zero();
   Vec3 escape_goal_B_ = Vec3::Zero();
 
   bool reorient_pending_ = false;

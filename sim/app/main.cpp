@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#ifndef ACS_SIM_NO_DDS
+#include "acs_sim/dds_port.hpp"
+#endif
 #include "acs_sim/inprocess_port.hpp"
 #include "acs_sim/scenario.hpp"
 #include "acs_sim/simulation.hpp"
@@ -98,6 +102,10 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   std::string controller = "in-process";
   std::string psi_scale = "both";
+  int domain = -1;
+  double time_scale = 1.0;
+  double reply_timeout_s = 2.0;
+  double connect_timeout_s = 30.0;
 
   app.add_option("--scenario", scenario_path, "Scenario file (TOML), e.g. config/scenarios/example1.toml")
       ->required()
@@ -116,11 +124,36 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet,
                "No progress bar and no summary on stdout (errors and warnings still go to stderr)");
   app.add_flag("--no-plots", no_plots, "Do not run gnuplot (no PNG files)");
+  bool print_controller_config = false;
+  app.add_flag("--print-controller-config", print_controller_config,
+               "Validate the scenario, print the path of the controller configuration it names "
+               "(for starting acs_task with the same file) and exit");
   app.add_option("--controller", controller,
-                 "Where the controller runs: in-process (built), dds-lockstep and dds-realtime "
-                 "(not built yet)")
+                 "Where the controller runs: in-process (linked in), dds-lockstep (acs_task "
+                 "--lockstep over DDS: each sample waits for its torque; the simulator owns "
+                 "time), dds-realtime (paced by the wall clock; acs_task on its own clock)")
       ->type_name("MODE")
       ->check(CLI::IsMember({"in-process", "dds-lockstep", "dds-realtime"}))
+      ->capture_default_str();
+  app.add_option("--domain", domain,
+                 "DDS domain id 0..232 (default: [dds] domain_id of the controller config); "
+                 "the task must use the same one and the same CYCLONEDDS_URI")
+      ->type_name("N")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--time-scale", time_scale,
+                 "dds-realtime: simulated seconds per wall second")
+      ->type_name("X")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
+  app.add_option("--reply-timeout", reply_timeout_s,
+                 "dds-lockstep: wall seconds to wait for each torque before counting it missing")
+      ->type_name("S")
+      ->check(CLI::Range(0.001, 60.0))
+      ->capture_default_str();
+  app.add_option("--connect-timeout", connect_timeout_s,
+                 "DDS modes: wall seconds to wait for acs_task to appear")
+      ->type_name("S")
+      ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
   app.add_option("--psi-scale", psi_scale, "Y axis of psi.png: both (linear and log panels), linear, log")
       ->type_name("SCALE")
@@ -140,14 +173,6 @@ int main(int argc, char** argv) {
     return rc == 0 ? kExitOk : kExitBadInput;
   }
 
-  if (controller != "in-process") {
-    std::fprintf(stderr,
-                 "acs_sim: --controller %s: not built yet (only in-process is available in this "
-                 "build)\n",
-                 controller.c_str());
-    return kExitBadInput;
-  }
-
   acs::sim::ScenarioSpec spec;
   std::string error;
   if (!acs::sim::load_scenario(scenario_path, spec, error)) {
@@ -156,6 +181,10 @@ int main(int argc, char** argv) {
   }
   for (const std::string& w : spec.warnings) {
     std::fprintf(stderr, "acs_sim: warning: %s: %s\n", scenario_path.c_str(), w.c_str());
+  }
+  if (print_controller_config) {
+    std::printf("%s\n", spec.controller_config_path.c_str());
+    return kExitOk;
   }
   if (duration_opt->count() > 0) {
     spec.sim.duration_s = duration_s;
@@ -167,14 +196,52 @@ int main(int argc, char** argv) {
     out_dir = "out/" + spec.name;
   }
 
-  acs::sim::InProcessPort port;
-  if (!port.configure(spec.task.controller)) {
-    std::fprintf(stderr, "%s: the controller rejects this configuration\n",
-                 spec.controller_config_path.c_str());
+  // The controller: linked in, or acs_task across DDS.
+  acs::sim::InProcessPort local;
+  acs::sim::ControllerPort* port = &local;
+  const bool use_dds = controller != "in-process";
+#ifdef ACS_SIM_NO_DDS
+  if (use_dds) {
+    std::fprintf(stderr, "acs_sim: --controller %s: this build has no DDS (ACS_WITH_DDS=OFF)\n",
+                 controller.c_str());
     return kExitBadInput;
   }
+#else
+  acs::sim::DdsPort remote;
+#endif
+  acs::sim::app::RunInfo info;
+  if (!use_dds) {
+    if (!local.configure(spec.task.controller)) {
+      std::fprintf(stderr, "%s: the controller rejects this configuration\n",
+                   spec.controller_config_path.c_str());
+      return kExitBadInput;
+    }
+  }
+#ifndef ACS_SIM_NO_DDS
+  else {
+    acs::sim::DdsPortConfig pc;
+    pc.lockstep = controller == "dds-lockstep";
+    pc.domain_id = domain >= 0 ? static_cast<std::uint32_t>(domain) : spec.task.dds.domain_id;
+    pc.qos = spec.task.dds;
+    pc.reply_timeout_s = reply_timeout_s;
+    pc.connect_timeout_s = connect_timeout_s;
+    pc.time_scale = time_scale;
+    pc.control_period_s = spec.sim.control_period_s;
+    if (!quiet) {
+      std::fprintf(stderr, "acs_sim: waiting for acs_task on DDS domain %u ...\n", pc.domain_id);
+    }
+    if (!remote.open(pc, &error)) {
+      std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
+      return kExitRuntime;
+    }
+    port = &remote;
+    info.dds.present = true;
+    info.dds.lockstep = pc.lockstep;
+    info.dds.domain_id = pc.domain_id;
+  }
+#endif
   auto sim = std::make_unique<acs::sim::Simulation>();
-  if (!sim->configure(spec.sim, port, &error)) {
+  if (!sim->configure(spec.sim, *port, &error)) {
     std::fprintf(stderr, "acs_sim: %s: %s\n", scenario_path.c_str(), error.c_str());
     return kExitBadInput;
   }
@@ -193,7 +260,6 @@ int main(int argc, char** argv) {
   }
 
   // The run.
-  acs::sim::app::RunInfo info;
   info.controller = controller;
   info.out_dir = out_dir;
   Progress progress(!quiet && ::isatty(STDERR_FILENO) != 0, spec.name, spec.sim.duration_s);
@@ -211,6 +277,45 @@ int main(int argc, char** argv) {
   }
   info.wall_s = seconds_since(t0);
   progress.finish(t_last);
+#ifndef ACS_SIM_NO_DDS
+  if (use_dds) {
+    remote.drain_health(0.3);
+    const acs::sim::DdsPortStats& st = remote.stats();
+    acs::sim::app::DdsInfo& d = info.dds;
+    d.samples_sent = st.samples_sent;
+    d.replies = st.replies;
+    d.reply_timeouts = st.reply_timeouts;
+    d.unmatched_replies = st.unmatched_replies;
+    std::vector<double> rt = st.round_trip_s;
+    if (!rt.empty()) {
+      std::sort(rt.begin(), rt.end());
+      auto q = [&rt](double p) {
+        return rt[static_cast<std::size_t>(std::floor(p * static_cast<double>(rt.size() - 1)))];
+      };
+      d.round_trip_p50_s = q(0.50);
+      d.round_trip_p99_s = q(0.99);
+      d.round_trip_max_s = rt.back();
+    }
+    d.cycles_per_s = info.wall_s > 0.0 ? static_cast<double>(st.replies) / info.wall_s : 0.0;
+    d.have_health = st.have_health;
+    if (st.have_health) {
+      const acs_msg_ControllerHealth& h = st.last_health;
+      d.task_cycles = h.cycles;
+      d.task_cycle_slips = h.cycle_slips;
+      d.task_max_exec_s = static_cast<double>(h.max_exec_ns) * 1e-9;
+      d.task_max_wake_late_s = static_cast<double>(h.max_wake_late_ns) * 1e-9;
+      d.task_samples_received = h.samples_received;
+      d.task_samples_stale = h.samples_stale;
+      d.task_samples_rejected = h.samples_rejected;
+      d.task_samples_out_of_order = h.samples_out_of_order;
+      d.task_samples_missing = h.samples_missing;
+      d.task_commands_accepted = h.commands_accepted;
+      d.task_commands_rejected = h.commands_rejected;
+      d.task_link_losses = h.link_losses;
+      d.task_safe_entries = h.safe_entries;
+    }
+  }
+#endif
   info.rows = csv.rows();
   int rc = info.status == "ok" ? kExitOk : kExitRuntime;
   if (!csv.close(error)) {
@@ -277,6 +382,32 @@ int main(int argc, char** argv) {
     std::printf("  terminal err  %s\n",
                 s.has_terminal ? fmt("%.3e deg at t1", s.terminal_error_deg).c_str()
                                : "none (no REORIENT ending in the run)");
+    if (info.dds.present) {
+      const acs::sim::app::DdsInfo& d = info.dds;
+      if (d.lockstep) {
+        std::printf("  round trips   %llu (timeouts %llu), sample->torque p50 %.1f us, p99 %.1f us, "
+                    "max %.1f us; %.0f cycles/s\n",
+                    static_cast<unsigned long long>(d.replies),
+                    static_cast<unsigned long long>(d.reply_timeouts), d.round_trip_p50_s * 1e6,
+                    d.round_trip_p99_s * 1e6, d.round_trip_max_s * 1e6, d.cycles_per_s);
+      } else {
+        std::printf("  torques       %llu received for %llu samples (realtime)\n",
+                    static_cast<unsigned long long>(d.replies),
+                    static_cast<unsigned long long>(d.samples_sent));
+      }
+      if (d.have_health) {
+        std::printf("  task health   cycles %llu, cycle slips %llu, max exec %.1f us, samples "
+                    "rejected %llu / stale %llu / out of order %llu / missing %llu, link losses "
+                    "%llu\n",
+                    static_cast<unsigned long long>(d.task_cycles),
+                    static_cast<unsigned long long>(d.task_cycle_slips), d.task_max_exec_s * 1e6,
+                    static_cast<unsigned long long>(d.task_samples_rejected),
+                    static_cast<unsigned long long>(d.task_samples_stale),
+                    static_cast<unsigned long long>(d.task_samples_out_of_order),
+                    static_cast<unsigned long long>(d.task_samples_missing),
+                    static_cast<unsigned long long>(d.task_link_losses));
+      }
+    }
     std::printf("  outputs       %s/ (telemetry.csv, summary.json%s)\n", out_dir.c_str(),
                 pngs.empty() ? "" : ", psi.png, rates.png, q_B.png, torque.png");
   }

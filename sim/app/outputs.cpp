@@ -165,6 +165,41 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
       {"direction_out_of_fov", sensors.direction_out_of_fov},
       {"navigation_dropouts", sensors.navigation_dropouts},
   };
+  if (info.dds.present) {
+    const DdsInfo& d = info.dds;
+    json dds = {
+        {"mode", d.lockstep ? "lockstep" : "realtime"},
+        {"domain_id", d.domain_id},
+        {"samples_sent", d.samples_sent},
+        {"replies", d.replies},
+        {"reply_timeouts", d.reply_timeouts},
+        {"unmatched_replies", d.unmatched_replies},
+        {"round_trip_p50_s", d.lockstep ? json(d.round_trip_p50_s) : json(nullptr)},
+        {"round_trip_p99_s", d.lockstep ? json(d.round_trip_p99_s) : json(nullptr)},
+        {"round_trip_max_s", d.lockstep ? json(d.round_trip_max_s) : json(nullptr)},
+        {"cycles_per_s", d.lockstep ? json(d.cycles_per_s) : json(nullptr)},
+    };
+    if (d.have_health) {
+      dds["task"] = {
+          {"cycles", d.task_cycles},
+          {"cycle_slips", d.task_cycle_slips},
+          {"max_exec_s", d.task_max_exec_s},
+          {"max_wake_late_s", d.task_max_wake_late_s},
+          {"samples_received", d.task_samples_received},
+          {"samples_stale", d.task_samples_stale},
+          {"samples_rejected", d.task_samples_rejected},
+          {"samples_out_of_order", d.task_samples_out_of_order},
+          {"samples_missing", d.task_samples_missing},
+          {"commands_accepted", d.task_commands_accepted},
+          {"commands_rejected", d.task_commands_rejected},
+          {"link_losses", d.task_link_losses},
+          {"safe_entries", d.task_safe_entries},
+      };
+    } else {
+      dds["task"] = nullptr;
+    }
+    j["dds"] = dds;
+  }
   j["warnings"] = spec.warnings;
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   if (!f) {

@@ -35,12 +35,43 @@ class TelemetryWriter {
   bool write_error_ = false;
 };
 
+// The controller across DDS: the exchange as the simulator measured it and the task's last
+// ControllerHealth.
+struct DdsInfo {
+  bool present = false;
+  bool lockstep = true;
+  std::uint32_t domain_id = 0;
+  std::uint64_t samples_sent = 0;
+  std::uint64_t replies = 0;
+  std::uint64_t reply_timeouts = 0;
+  std::uint64_t unmatched_replies = 0;
+  double round_trip_p50_s = 0.0;    // lockstep: sample written → its answer taken
+  double round_trip_p99_s = 0.0;
+  double round_trip_max_s = 0.0;
+  double cycles_per_s = 0.0;        // lockstep: control cycles per wall second
+  bool have_health = false;
+  std::uint64_t task_cycles = 0;
+  std::uint64_t task_cycle_slips = 0;
+  double task_max_exec_s = 0.0;
+  double task_max_wake_late_s = 0.0;
+  std::uint64_t task_samples_received = 0;
+  std::uint64_t task_samples_stale = 0;
+  std::uint64_t task_samples_rejected = 0;
+  std::uint64_t task_samples_out_of_order = 0;
+  std::uint64_t task_samples_missing = 0;
+  std::uint64_t task_commands_accepted = 0;
+  std::uint64_t task_commands_rejected = 0;
+  std::uint64_t task_link_losses = 0;
+  std::uint64_t task_safe_entries = 0;
+};
+
 struct RunInfo {
   std::string controller = "in-process";
   std::string out_dir;
   double wall_s = 0.0;
   std::string status = "ok";  // "ok" or "failed: reason"
   std::uint64_t rows = 0;
+  DdsInfo dds{};
 };
 
 // summary.json: the engine's Summary (settle_time_s and terminal_error_deg null when not

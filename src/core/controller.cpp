@@ -118,6 +118,9 @@ ValidationResult validate(const ControllerParams& p) noexcept {
     return bad(Status::kBadLimit, "max_orbit_radius_m");
   }
   if (!positive(p.max_speed_m_s)) return bad(Status::kBadLimit, "max_speed_m_s");
+  if (!(non_negative(p.nav_hold_s) && p.nav_hold_s <= 60.0)) {
+    return bad(Status::kBadLimit, "nav_hold_s");
+  }
   if (!(non_negative(p.antipodal_cone_rad) && p.antipodal_cone_rad <= 0.25 * kPi)) {
     return bad(Status::kBadLimit, "antipodal_cone_rad");
   }
@@ -151,6 +154,8 @@ ValidationResult Controller::configure(const ControllerParams& params) noexcept 
   have_last_time_ = false;
   last_t_ns_ = 0;
   escape_latched_ = false;
+  have_nav_ = false;
+  have_hold_torque_ = false;
   reorient_pending_ = false;
   plan_.clear();
   hold_goal_B_ = p_.e_B;
@@ -206,13 +211,28 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
         note(Status::kOutOfRange);
       } else {
         s.nav_ok = true;
+        s.r_G_m = in.r_G_m;
+        s.v_G_m_s = in.v_G_m_s;
+        have_nav_ = true;
+        nav_t_s_ = s.t_s;
+        nav_r_G_m_ = in.r_G_m;
+        nav_v_G_m_s_ = in.v_G_m_s;
       }
     }
+  } else if (have_nav_ && s.t_s > nav_t_s_ && s.t_s - nav_t_s_ <= p_.nav_hold_s) {
+    // No fix this step (the receiver said so): bridge the gap from the last fix with (48),
+    // to second order in the gap (at 2 s the error is ~0.1 m against ranges of 1000 km).
+    const double dt = s.t_s - nav_t_s_;
+    const Vec3 a = two_body_accel_rotating(nav_r_G_m_, nav_v_G_m_s_, p_.guidance.earth);
+    s.r_G_m = nav_r_G_m_ + nav_v_G_m_s_ * dt + 0.5 * dt * dt * a;
+    s.v_G_m_s = nav_v_G_m_s_ + a * dt;
+    s.nav_ok = true;
+    s.nav_extrapolated = true;
   }
 }
 
-Status Controller::pointing_state(const ControllerInputs& in, const Sanitized& s,
-                                  VectorState& vs, double& range_m) const noexcept {
+Status Controller::pointing_state(const Sanitized& s, VectorState& vs,
+                                  double& range_m) const noexcept {
   if (s.first_error == Status::kTimeNotIncreasing) {
     return s.first_error;
   }
@@ -224,7 +244,7 @@ Status Controller::pointing_state(const ControllerInputs& in, const Sanitized& s
   }
   GuidanceOutput g;
   if (need_nav) {
-    const Status st = ground_station_guidance(s_G_, in.r_G_m, in.v_G_m_s, s.t_s, p_.guidance.earth,
+    const Status st = ground_station_guidance(s_G_, s.r_G_m, s.v_G_m_s, s.t_s, p_.guidance.earth,
                                               s.lambda_IB, p_.guidance.min_range_m, g);
     if (st != Status::kOk) {
       return st;
@@ -313,7 +333,7 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
 
   VectorState vs;
   double range_m = 0.0;
-  const Status pst = pointing_state(in, s, vs, range_m);
+  const Status pst = pointing_state(s, vs, range_m);
   const bool pointing_ok = pst == Status::kOk;
 
   // Fault management: latch SAFE after consecutive unusable steps, recover after good ones.
@@ -329,6 +349,7 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
     if (!fault_safe_ && invalid_streak_ >= p_.invalid_steps_to_safe) {
       fault_safe_ = true;
       active_ = Mode::kSafe;
+      have_hold_torque_ = false;
       ++counters_.safe_entries;
     } else if (fault_safe_ && valid_streak_ >= p_.valid_steps_to_recover) {
       fault_safe_ = false;
@@ -366,10 +387,19 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
     case Mode::kStabilize:
     case Mode::kReorient: {
       if (!pointing_ok) {
-        // Not yet latched SAFE: damp the rate for this step and report why.
-        torque = safe_torque(s);
+        // Not yet latched SAFE: repeat the last pointing torque (zero-order hold), or damp
+        // the rate when there is none, and report why.
+        if (have_hold_torque_) {
+          torque = hold_torque_B_Nm_;
+          ++counters_.torque_holds;
+        } else {
+          torque = safe_torque(s);
+        }
         st = pst;
         break;
+      }
+      if (s.nav_extrapolated) {
+        ++counters_.nav_extrapolated;
       }
       if (active_ == Mode::kReorient && reorient_pending_) {
         st = start_plan(s.t_s, vs);
@@ -391,6 +421,8 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
       }
       const Vec3 spin = spin_damping_acceleration(vs.q_B, vs.omega_BR_B, p_.spin_damping_per_s);
       torque = torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
+      have_hold_torque_ = all_finite(torque);
+      hold_torque_B_Nm_ = have_hold_torque_ ? torque : Vec3::Zero();
       out.mu_B = mu;
       out.u_B = virtual_control(vs.q_B, mu);
       break;
@@ -430,6 +462,7 @@ Status Controller::request_mode(Mode m) noexcept {
   }
   commanded_ = m;
   reorient_pending_ = false;
+  have_hold_torque_ = false;
   plan_.clear();
   if (!is_pointing_mode(m)) {
     fault_safe_ = false;
@@ -489,6 +522,7 @@ void Controller::declare_input_loss() noexcept {
   if (!fault_safe_) {
     fault_safe_ = true;
     active_ = Mode::kSafe;
+    have_hold_torque_ = false;
     ++counters_.safe_entries;
   }
 }

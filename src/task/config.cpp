@@ -61,6 +61,7 @@ constexpr KeySpec kSchema[] = {
     {"validation", "min_orbit_radius_m", false},
     {"validation", "max_orbit_radius_m", false},
     {"validation", "max_speed_m_s", false},
+    {"validation", "nav_hold_s", false},
     {"validation", "antipodal_cone_deg", false},
     {"validation", "invalid_steps_to_safe", false},
     {"validation", "valid_steps_to_recover", false},
@@ -379,6 +380,7 @@ constexpr FieldMap kFieldMap[] = {
     {"min_orbit_radius_m", "validation", "min_orbit_radius_m"},
     {"max_orbit_radius_m", "validation", "max_orbit_radius_m"},
     {"max_speed_m_s", "validation", "max_speed_m_s"},
+    {"nav_hold_s", "validation", "nav_hold_s"},
     {"antipodal_cone_rad", "validation", "antipodal_cone_deg"},
     {"invalid_steps_to_safe", "validation", "invalid_steps_to_safe"},
     {"valid_steps_to_recover", "validation", "valid_steps_to_recover"},
@@ -469,6 +471,7 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
   r.number_in("validation", "min_orbit_radius_m", p.min_orbit_radius_m, 0.0, 1e10, true);
   r.number_in("validation", "max_orbit_radius_m", p.max_orbit_radius_m, 0.0, 1e10, true);
   r.number_in("validation", "max_speed_m_s", p.max_speed_m_s, 0.0, 1e6, true);
+  r.number_in("validation", "nav_hold_s", p.nav_hold_s, 0.0, 60.0);
   double cone_deg = p.antipodal_cone_rad / kDeg;
   r.number_in("validation", "antipodal_cone_deg", cone_deg, 0.0, 45.0);
   p.antipodal_cone_rad = cone_deg * kDeg;

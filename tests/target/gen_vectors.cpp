@@ -1,8 +1,8 @@
-// Host tool: writes the Controller::step test vectors (tests/target/vectors.inc) to stdout.
-//   cmake --build build --target gen_target_vectors && build/tests/target/gen_target_vectors \
-//     > tests/target/vectors.inc
-// (or the build target regen_target_vectors). Run once; the file is committed. The host check
-// (test_vectors_host) and the Cortex-M7 program replay it.
+// Host tool: writes the Controller::step test vectors, tests/target/vectors.inc.
+//   cmake --build build --target regen_target_vectors
+// (runs gen_target_vectors <source>/tests/target/vectors.inc; without an argument it writes
+// to stdout). Run once; the file is committed. The host check (test_vectors_host) and the
+// Cortex-M7 program replay it.
 //
 // Inputs come from a small closed loop — a rigid body (J ω̇ = M − ω × Jω, Λ̇_IB = ½ Λ_IB ∘ ω,
 // RK4) on a circular orbit near Example 1's, driven by the controller once a second — so the
@@ -188,7 +188,11 @@ void print_doubles(const double* d, int n) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc > 1 && std::freopen(argv[1], "w", stdout) == nullptr) {
+    std::perror(argv[1]);
+    return 1;
+  }
   struct Named {
     const char* name;
     ParamSet set;

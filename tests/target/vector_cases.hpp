@@ -6,10 +6,16 @@
 // steps in order; a step may carry a command applied just before it. Doubles are stored as
 // hexadecimal literals, so every program starts from bit-identical inputs.
 //
-// Agreement: mode, status and the output flags exactly; torque_B_Nm and torque_unlimited_B_Nm
-// to 1e-12 relative to the vector's largest component (|Δ_i| <= 1e-12 ‖τ‖∞: a component near
-// zero has no relative error of its own; an exactly zero torque must stay exactly zero);
-// psi_rad to 1e-12 relative (absolute below 1 rad).
+// Agreement: mode, status and the output flags exactly; each component of torque_B_Nm and
+// torque_unlimited_B_Nm within 1e-12 of the vector's largest component plus 1e-15 N·m
+// (|Δ_i| <= 1e-12 ‖τ‖∞ + 1e-15 N·m); psi_rad within 1e-12 relative (absolute below 1 rad).
+// Why the absolute floor: the results are not bit-identical across targets. GCC contracts
+// a*b+c into FMA instructions in C++ on Arm (-ffp-contract=fast is its default outside ISO C;
+// x86-64's baseline has no FMA), and Eigen sums small reductions in SSE2/NEON packets on
+// x86-64/aarch64 but in scalar order on the Cortex-M7. Both are rounding-level differences
+// in intermediate terms; where those terms cancel — the REORIENT hold after t1, where the
+// torque is ~2e-7 N·m — they reach ~5e-11 relative (~1e-17 N·m absolute). Without FMA on the
+// M7 and without Eigen vectorization on the host the torques agree bit for bit.
 //
 // Flight-style code (no heap, no exceptions, no I/O): it runs on bare metal.
 #pragma once
@@ -132,9 +138,15 @@ inline std::uint8_t out_flags(const ControllerOutputs& out) noexcept {
                                    (out.plan_active ? kPlanActive : 0));
 }
 
-// Largest |Δ_i| / ‖expected‖∞ (0 when both are exactly equal; +inf for a non-zero result
-// where zero was expected, or a non-finite one).
-inline double torque_rel_error(const Vec3& got, const double (&want)[3]) noexcept {
+inline constexpr double kTorqueFloor_Nm = 1e-15;
+
+struct TorqueDiff {
+  double abs = 0.0;    // max_i |Δ_i| (N·m)
+  double rel = 0.0;    // max_i |Δ_i| / ‖expected‖∞ (0 when equal, +inf against a zero vector)
+  double ratio = 0.0;  // max_i |Δ_i| / (kTolerance ‖expected‖∞ + kTorqueFloor_Nm): <= 1 passes
+};
+
+inline TorqueDiff torque_diff(const Vec3& got, const double (&want)[3]) noexcept {
   double scale = 0.0;
   double diff = 0.0;
   for (int i = 0; i < 3; ++i) {
@@ -142,8 +154,19 @@ inline double torque_rel_error(const Vec3& got, const double (&want)[3]) noexcep
     const double d = std::fabs(got[i] - want[i]);
     diff = std::isfinite(d) ? std::fmax(diff, d) : kInf;
   }
-  if (diff == 0.0) return 0.0;
-  return scale > 0.0 ? diff / scale : kInf;
+  TorqueDiff t;
+  t.abs = diff;
+  t.rel = diff == 0.0 ? 0.0 : (scale > 0.0 ? diff / scale : kInf);
+  t.ratio = diff / (kTolerance * scale + kTorqueFloor_Nm);
+  return t;
+}
+
+inline TorqueDiff worst(const TorqueDiff& a, const TorqueDiff& b) noexcept {
+  TorqueDiff w;
+  w.abs = std::fmax(a.abs, b.abs);
+  w.rel = std::fmax(a.rel, b.rel);
+  w.ratio = std::fmax(a.ratio, b.ratio);
+  return w;
 }
 
 inline double scalar_rel_error(double got, double want) noexcept {
@@ -155,7 +178,7 @@ inline double scalar_rel_error(double got, double want) noexcept {
 
 struct StepResult {
   bool ok = true;
-  double torque_err = 0.0;     // worst of torque_B_Nm and torque_unlimited_B_Nm
+  TorqueDiff torque{};         // worst of torque_B_Nm and torque_unlimited_B_Nm
   double psi_err = 0.0;
   ControllerOutputs out{};
 };
@@ -163,17 +186,18 @@ struct StepResult {
 inline StepResult check_step(const VectorStep& s, const ControllerOutputs& out) noexcept {
   StepResult r;
   r.out = out;
-  r.torque_err = std::fmax(torque_rel_error(out.torque_B_Nm, s.torque_B_Nm),
-                           torque_rel_error(out.torque_unlimited_B_Nm, s.torque_unlimited_B_Nm));
+  r.torque = worst(torque_diff(out.torque_B_Nm, s.torque_B_Nm),
+                   torque_diff(out.torque_unlimited_B_Nm, s.torque_unlimited_B_Nm));
   r.psi_err = scalar_rel_error(out.psi_rad, s.psi_rad);
   r.ok = out.mode == s.mode && out.status == s.status && out_flags(out) == s.out_flags &&
-         r.torque_err <= kTolerance && r.psi_err <= kTolerance;
+         r.torque.ratio <= 1.0 && r.psi_err <= kTolerance;
   return r;
 }
 
 // Replays every case. `report(case, step index in the case, step, result)` is called for each
-// step (it prints mismatches); `timer` is called as timer(true) just before and timer(false)
-// just after each Controller::step (the target counts instructions there; may do nothing).
+// step (it prints mismatches); `timer(case, step index, start)` is called with start = true
+// just before and false just after each Controller::step (the target counts instructions
+// there; it may do nothing).
 // Returns the number of steps that do not agree.
 template <typename Report, typename Timer>
 unsigned run_cases(const VectorCase* cases, unsigned n_cases, const VectorStep* steps,
@@ -191,9 +215,9 @@ unsigned run_cases(const VectorCase* cases, unsigned n_cases, const VectorStep* 
       (void)apply_command(ctl, s.command);
       const ControllerInputs in = to_inputs(s);
       ControllerOutputs out;
-      timer(true);
+      timer(vc, i, true);
       (void)ctl.step(in, out);
-      timer(false);
+      timer(vc, i, false);
       const StepResult r = check_step(s, out);
       if (!r.ok) ++failed;
       report(vc, i, s, r);

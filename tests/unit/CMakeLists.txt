@@ -10,8 +10,12 @@ acs_add_gtest(test_core_math
 # are copied before first use); the test uses it as an independent integrator.
 target_compile_options(test_core_math PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
 
-# --- plant (sim) ---
-acs_add_gtest(test_plant SOURCES test_plant.cpp LIBS acs::plant)
+# The simulator's tests need the simulator (ACS_BUILD_SIM=OFF, e.g. a cross build without its
+# arm64 dependencies, leaves them out).
+if(ACS_BUILD_SIM)
+  # --- plant (sim) ---
+  acs_add_gtest(test_plant SOURCES test_plant.cpp LIBS acs::plant)
 
-# --- simulator sensor and actuator models ---
-acs_add_gtest(test_sim_models SOURCES test_sensors.cpp test_actuator.cpp LIBS acs::sim_engine)
+  # --- simulator sensor and actuator models ---
+  acs_add_gtest(test_sim_models SOURCES test_sensors.cpp test_actuator.cpp LIBS acs::sim_engine)
+endif()

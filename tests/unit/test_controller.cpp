@@ -109,6 +109,8 @@ const BadParamCase kBadParams[] = {
      "antipodal_cone_rad"},
     {"streak_zero", [](ControllerParams& p) { p.invalid_steps_to_safe = 0; }, Status::kBadLimit,
      "invalid_steps_to_safe"},
+    {"nav_hold_negative", [](ControllerParams& p) { p.nav_hold_s = -1.0; }, Status::kBadLimit,
+     "nav_hold_s"},
     {"initial_reorient", [](ControllerParams& p) { p.initial_mode = Mode::kReorient; },
      Status::kBadMode, "initial_mode"},
     {"initial_garbage", [](ControllerParams& p) { p.initial_mode = static_cast<Mode>(17); },
@@ -191,7 +193,8 @@ const BadInputCase kBadInputs[] = {
 TEST(ControllerInputs, EachBadInputHasItsStatusAndBoundedTorque) {
   for (const BadInputCase& c : kBadInputs) {
     Controller ctl;
-    const ControllerParams p = example1_params();
+    ControllerParams p = example1_params();
+    p.nav_hold_s = 0.0;  // a missing fix is an error here (the hold is tested on its own)
     ASSERT_EQ(ctl.configure(p).status, Status::kOk);
     ControllerOutputs out;
     ASSERT_EQ(ctl.step(valid_inputs(0), out), Status::kOk) << c.name;
@@ -227,11 +230,48 @@ TEST(ControllerInputs, TimeGoingBackwardsIsRejected) {
   ASSERT_EQ(ctl.configure(p).status, Status::kOk);
   ControllerOutputs out;
   ASSERT_EQ(ctl.step(valid_inputs(1'000'000'000), out), Status::kOk);
+  const Vec3 last = out.torque_B_Nm;
   EXPECT_EQ(ctl.step(valid_inputs(1'000'000'000), out), Status::kTimeNotIncreasing);
   expect_torque_bounded(out, p);
   EXPECT_EQ(ctl.step(valid_inputs(500'000'000), out), Status::kTimeNotIncreasing);
-  EXPECT_EQ(out.torque_B_Nm, Vec3::Zero());  // nothing from the past is used, not even ω
+  // Nothing from the past is used: the last torque is held (zero-order hold).
+  EXPECT_EQ(out.torque_B_Nm, last);
+  EXPECT_FALSE(out.pointing_valid);
+  EXPECT_EQ(ctl.counters().torque_holds, 2u);
   EXPECT_EQ(ctl.step(valid_inputs(1'100'000'000), out), Status::kOk);
+}
+
+TEST(ControllerInputs, MissingNavigationFixIsBridgedForNavHold) {
+  Controller ctl;
+  const ControllerParams p = example1_params();  // nav_hold_s = 2 s
+  ASSERT_EQ(ctl.configure(p).status, Status::kOk);
+  ControllerOutputs out;
+  ControllerInputs in = valid_inputs(0);
+  ASSERT_EQ(ctl.step(in, out), Status::kOk);
+  // A reference controller that gets the true extrapolated fix at t = 1 s: r + v t + a t²/2.
+  const double t = 1.0;
+  const Vec3 a = acs::two_body_accel_rotating(in.r_G_m, in.v_G_m_s, p.guidance.earth);
+  ControllerInputs truth = valid_inputs(1'000'000'000);
+  truth.r_G_m = in.r_G_m + in.v_G_m_s * t + 0.5 * t * t * a;
+  truth.v_G_m_s = in.v_G_m_s + a * t;
+  Controller ref;
+  ASSERT_EQ(ref.configure(p).status, Status::kOk);
+  ControllerOutputs ref_out;
+  ASSERT_EQ(ref.step(valid_inputs(0), ref_out), Status::kOk);
+  ASSERT_EQ(ref.step(truth, ref_out), Status::kOk);
+  ControllerInputs gap = valid_inputs(1'000'000'000);
+  gap.nav_valid = false;
+  gap.r_G_m = Vec3::Constant(std::nan(""));  // never read when flagged invalid
+  ASSERT_EQ(ctl.step(gap, out), Status::kOk);
+  EXPECT_LT((out.torque_B_Nm - ref_out.torque_B_Nm).norm(), 1e-15);
+  EXPECT_EQ(ctl.counters().nav_extrapolated, 1u);
+  // Beyond nav_hold_s the fix is missing.
+  gap.t_ns = 2'100'000'000;
+  EXPECT_EQ(ctl.step(gap, out), Status::kInputMissing);
+  // Corrupt navigation data is rejected, never bridged.
+  ControllerInputs bad = valid_inputs(2'200'000'000);
+  bad.r_G_m.x() = kInf;
+  EXPECT_EQ(ctl.step(bad, out), Status::kNonFinite);
 }
 
 TEST(ControllerInputs, RandomGarbageNeverGivesUnboundedTorque) {

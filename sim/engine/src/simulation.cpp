@@ -101,6 +101,9 @@ const StepRecord& Simulation::step() {
         goal_B_ = cmd.q_B_t1.normalized();
         terminal_pending_ = true;
         terminal_t1_s_ = cmd.t1_s;
+      } else if (cmd.kind == TimedCommand::Kind::kStabilize) {
+        goal_B_ = config_.e_B;  // Ψ is measured from the pointed axis again
+        terminal_pending_ = false;
       }
     } else {
       ++acc_.commands_refused;

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The main job: a scenario across two processes over Cyclone DDS on loopback.
+#   sim/loopback.sh [SCENARIO] [--realtime] [--time-scale X] [acs_sim options...]
+#     SCENARIO   default config/scenarios/example1.toml (the paper's Example 1)
+#     --realtime acs_task on its own fixed-rate clock, acs_sim paced by the wall clock
+#                (default: lockstep, the simulator owns time)
+# Installs what is missing, builds, starts acs_task with the controller configuration the
+# scenario names on a private DDS domain, runs acs_sim against it, prints the summary (Ψ0,
+# final Ψ, settle time, peak torque, round trips, sample→torque latency, cycle slips), writes
+# telemetry, summary.json and plots to out/<scenario>/ and stops both processes.
+# Environment: BUILD_DIR (default build), ACS_DOMAIN (default: from the process id, 100..199).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${BUILD_DIR:-$root/build}
+
+scenario=config/scenarios/example1.toml
+if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then
+  scenario=$1
+  shift
+fi
+mode=dds-lockstep
+task_mode=--lockstep
+sim_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --realtime) mode=dds-realtime; task_mode=""; shift ;;
+    *) sim_args+=("$1"); shift ;;
+  esac
+done
+
+"$root/tests/install-deps.sh"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}" >/dev/null
+cmake --build "$build" -j "$(nproc)" --target acs_task acs_sim >/dev/null
+
+cd "$root"
+sim="$build/sim/app/acs_sim"
+task="$build/src/task/acs_task"
+config=$("$sim" --scenario "$scenario" --print-controller-config)
+name=$(basename "$scenario" .toml)
+out="out/$name"
+mkdir -p "$out"
+domain=${ACS_DOMAIN:-$(( 100 + $$ % 100 ))}
+export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml"
+
+echo "loopback: $scenario ($mode) on DDS domain $domain; controller configuration $config"
+"$task" --config "$config" --domain "$domain" $task_mode >"$out/task.log" 2>&1 &
+task_pid=$!
+cleanup() {
+  if kill -0 "$task_pid" 2>/dev/null; then
+    kill -TERM "$task_pid" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$task_pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$task_pid" 2>/dev/null || true
+  fi
+}
+trap cleanup EXIT
+
+set +e
+"$sim" --scenario "$scenario" --controller "$mode" --domain "$domain" --out "$out" "${sim_args[@]}"
+rc=$?
+set -e
+kill -TERM "$task_pid"
+task_rc=0
+wait "$task_pid" || task_rc=$?
+trap - EXIT
+tail -n 1 "$out/task.log"
+if [ "$task_rc" -ne 0 ]; then
+  echo "loopback: acs_task exited with $task_rc (log: $out/task.log)" >&2
+  [ "$rc" -eq 0 ] && rc=1
+fi
+exit "$rc"
