@@ -1,7 +1,9 @@
 # Integration tests: real processes over Cyclone DDS on loopback (config/cyclonedds-loopback.xml).
 # The task built with the allocation probe (counts heap use on the control thread).
 add_executable(acs_task_probe ${PROJECT_SOURCE_DIR}/src/task/main.cpp alloc_probe.cpp)
-target_link_libraries(acs_task_probe PRIVATE acs::task_dds)
+target_link_libraries(acs_task_probe PRIVATE acs::task_dds ${CMAKE_DL_LIBS})
+# The probe names the calling code in its report: export the executable's symbols.
+set_target_properties(acs_task_probe PROPERTIES ENABLE_EXPORTS ON)
 
 acs_add_gtest(test_loopback
   SOURCES test_loopback.cpp ../support/process.cpp
@@ -10,3 +12,11 @@ target_compile_definitions(test_loopback PRIVATE
   ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   ACS_TASK_EXE="$<TARGET_FILE:acs_task>" ACS_TASK_PROBE_EXE="$<TARGET_FILE:acs_task_probe>")
 add_dependencies(test_loopback acs_task acs_task_probe)
+
+acs_add_gtest(test_cli_loopback
+  SOURCES test_cli_loopback.cpp ../support/process.cpp
+  LIBS acs::task_dds LABELS integration)
+target_compile_definitions(test_cli_loopback PRIVATE
+  ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  ACS_TASK_EXE="$<TARGET_FILE:acs_task>" ACS_SIM_EXE="$<TARGET_FILE:acs_sim>")
+add_dependencies(test_cli_loopback acs_task acs_sim)

@@ -252,11 +252,15 @@ TEST(AcsSimCli, HelpDocumentsEveryOption) {
 TEST(AcsSimCli, CommandLineErrorsExitWith2) {
   const fs::path d = temp_dir();
   const std::string sc = kScenarios + "/example1.toml";
+  // DDS modes with no acs_task on the domain: a runtime failure (1) after the connect
+  // timeout, with a message that says what to check.
   for (const char* mode : {"dds-lockstep", "dds-realtime"}) {
-    const Outcome r = run({"--scenario", sc, "--controller", mode, "--out", "x"}, d);
-    EXPECT_EQ(r.rc, 2) << mode;
-    EXPECT_NE(r.err.find("not built yet"), std::string::npos) << r.err;
+    const Outcome r = run({"--scenario", sc, "--controller", mode, "--domain", "231",
+                           "--connect-timeout", "0.5", "--out", "x", "--quiet"}, d);
+    EXPECT_EQ(r.rc, 1) << mode;
+    EXPECT_NE(r.err.find("no acs_task answered on DDS domain 231"), std::string::npos) << r.err;
   }
+  EXPECT_EQ(run({"--scenario", sc, "--controller", "dds-lockstep", "--domain", "999"}, d).rc, 2);
   EXPECT_EQ(run({"--scenario", sc, "--controller", "telepathy", "--out", "x"}, d).rc, 2);
   EXPECT_EQ(run({"--out", "x"}, d).rc, 2);                                       // no --scenario
   EXPECT_EQ(run({"--scenario", sc, "--duration", "-5", "--out", "x"}, d).rc, 2);
