@@ -86,9 +86,17 @@ fi
 "${sudo_cmd[@]}" apt-get update -qq
 echo "setup: installing ${missing[*]}"
 # --no-remove: an arm64 -dev package must never make apt remove an amd64 one (refuse instead).
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends --no-remove "${missing[@]}" \
-  | grep -E '^(Need to get|After this operation|[0-9]+ upgraded)' || true
-# apt-get's status, not grep's (pipefail would report grep's when nothing matched).
+# Multi-Arch: same libraries must have one version for both architectures, so apt may upgrade
+# an amd64 library (libc6, libssl3, ...) to the version of its arm64 twin.
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+if ! "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends --no-remove "${missing[@]}" \
+    >"$log" 2>&1; then
+  cat "$log" >&2
+  echo "setup: apt-get install failed" >&2
+  exit 1
+fi
+grep -E '^(Need to get|After this operation|[0-9]+ upgraded)' "$log" || true
 for p in "${native[@]}" "${foreign[@]}"; do
   if ! is_installed "$p"; then
     echo "setup: $p did not install" >&2
@@ -97,4 +105,5 @@ for p in "${native[@]}" "${foreign[@]}"; do
 done
 end=$(date +%s)
 after=$(installed_kib)
-echo "setup: installed in $((end - start)) s, $(( (after - before) / 1024 )) MiB added (dpkg Installed-Size)"
+echo "setup: installed in $((end - start)) s," \
+  "$(( (after - before) / 1024 )) MiB added (dpkg Installed-Size)"

@@ -19,6 +19,31 @@ namespace {
 
 using namespace acs::target;
 
+// Startup checks (toolchains/cortex-m7/startup.c): .data copied from its load address, .bss
+// zeroed, static constructors run (__libc_init_array). QEMU loads only the load image, so
+// without the copy g_data_probe would read 0 in RAM.
+volatile std::uint32_t g_data_probe = 0x5A5A1234u;
+volatile std::uint32_t g_bss_probe;
+struct ConstructorProbe {
+  // Depends on an address known at link time only: initialized dynamically, not folded into
+  // .data by the compiler.
+  ConstructorProbe()
+      : value(static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(this)) | 1u) {}
+  volatile std::uint32_t value;
+};
+ConstructorProbe g_ctor_probe;
+
+bool startup_ok() {
+  const bool data = g_data_probe == 0x5A5A1234u;
+  const bool bss = g_bss_probe == 0u;
+  const bool ctor = g_ctor_probe.value ==
+      (static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&g_ctor_probe)) | 1u);
+  std::printf("startup: .data %s, .bss %s, static constructors %s\n",
+              data ? "copied" : "NOT COPIED", bss ? "zeroed" : "NOT ZEROED",
+              ctor ? "run" : "NOT RUN");
+  return data && bss && ctor;
+}
+
 struct Calibration {
   double ticks_per_insn = 0.0;
   double overhead_ticks = 0.0;  // two back-to-back acs_ticks() calls
@@ -80,6 +105,7 @@ int main() {
   const Calibration cal = calibrate();
   std::printf("acs target vectors: Cortex-M7 (qemu mps2-an500), %u cases, %u steps\n",
               kVectorCaseCount, kVectorStepCount);
+  const bool started = startup_ok();
   std::printf("SysTick calibration: %.4f ticks per instruction, read overhead %.0f ticks\n",
               cal.ticks_per_insn, cal.overhead_ticks);
 
@@ -132,5 +158,5 @@ int main() {
               worst_torque.abs, worst_torque.rel, worst_torque.ratio, worst_psi);
   std::printf("target vectors (Cortex-M7): %u passed, %u failed\n", kVectorStepCount - failed,
               failed);
-  return failed == 0 ? 0 : 1;
+  return failed == 0 && started ? 0 : 1;
 }

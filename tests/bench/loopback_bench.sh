@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Lockstep round trip of acs_task beside the raw Cyclone DDS baseline (dds_echo: the same
+# types, QoS and DDS adapter answering without executive or controller), in the same run.
+#   tests/bench/loopback_bench.sh [BUILD_DIR] [DURATION_S]      (default build, 1500 s = 15 001 cycles)
+# Prints p50/p99 of sample→torque and lockstep cycles per second for both, and the ratios.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+build=${1:-$root/build}
+duration=${2:-1500}
+export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml"
+tmp=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
+cd "$root"
+run() {  # $1 label, $2... peer command; prints "label p50_us p99_us cycles_per_s"
+  local label=$1 domain=$2
+  shift 2
+  "$@" --domain "$domain" >"$tmp/$label.peer.log" 2>&1 &
+  local pid=$!
+  "$build/sim/app/acs_sim" --scenario config/scenarios/example1.toml --controller dds-lockstep \
+    --domain "$domain" --duration "$duration" --out "$tmp/$label" --no-plots --quiet
+  kill -TERM "$pid"; wait "$pid" || true
+  python3 - "$tmp/$label/summary.json" "$label" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))["dds"]
+print(sys.argv[2], d["round_trip_p50_s"] * 1e6, d["round_trip_p99_s"] * 1e6, d["cycles_per_s"])
+PY
+}
+base=$(( 150 + $$ % 40 ))
+raw=$(run raw_dds $base "$build/tests/bench/dds_echo")
+task=$(run acs_task $((base + 1)) "$build/src/task/acs_task" --config config/acs.toml --lockstep)
+python3 - "$raw" "$task" <<'PY'
+import sys
+r = sys.argv[1].split(); t = sys.argv[2].split()
+rp50, rp99, rcps = map(float, r[1:]); tp50, tp99, tcps = map(float, t[1:])
+print(f"{'':10s} {'p50 (us)':>10s} {'p99 (us)':>10s} {'cycles/s':>10s}")
+print(f"{'raw DDS':10s} {rp50:10.1f} {rp99:10.1f} {rcps:10.0f}")
+print(f"{'acs_task':10s} {tp50:10.1f} {tp99:10.1f} {tcps:10.0f}")
+print(f"ratio p50 {tp50 / rp50:.3f}, p99 {tp99 / rp99:.3f}")
+PY
