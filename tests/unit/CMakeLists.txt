@@ -19,3 +19,7 @@ if(ACS_BUILD_SIM)
   # --- simulator sensor and actuator models ---
   acs_add_gtest(test_sim_models SOURCES test_sensors.cpp test_actuator.cpp LIBS acs::sim_engine)
 endif()
+
+# --- task: configuration and sample gate ---
+acs_add_gtest(test_task SOURCES test_task.cpp LIBS acs::task_config acs_task_gate)
+target_compile_definitions(test_task PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
