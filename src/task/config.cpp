@@ -517,7 +517,16 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
         key = f.key;
       }
     }
-    const std::string reason = std::string("rejected by the controller (") +
+    const char* why = "";
+    switch (v.status) {
+      case Status::kBadInertia: why = "must be symmetric positive definite, not near singular; "; break;
+      case Status::kBadGain: why = "gains must be finite and > 0; "; break;
+      case Status::kBadLimit: why = "outside its allowed range; "; break;
+      case Status::kNotUnit: why = "must be a unit vector; "; break;
+      case Status::kBadMode: why = "REORIENT is entered by command only; "; break;
+      default: break;
+    }
+    const std::string reason = std::string(why) + "rejected by the controller (" +
                                to_string(v.status) + ", parameter " + v.field + ")";
     r.fail(r.where(section, key), Reader::name(section, key).c_str(), reason.c_str());
     return false;
