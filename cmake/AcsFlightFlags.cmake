@@ -2,8 +2,10 @@
 # src/CMakeLists.txt calls acs_enforce_flight_rules() over all its targets after they are
 # defined, so a new flight target gets the flags without anyone remembering to add them.
 
+# -ffp-contract=off: no fused multiply-add contraction, so that the core gives the same
+# torques on x86-64, aarch64 and the Cortex-M7 (GCC contracts by default on Arm).
 set(ACS_FLIGHT_CXX_FLAGS
-    -fno-exceptions -fno-rtti -fno-threadsafe-statics
+    -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffp-contract=off
     -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror)
 
 function(acs_apply_flight_flags target)
