@@ -139,6 +139,11 @@ class Controller {
   // One control cycle.
   Status step(const ControllerInputs& in, ControllerOutputs& out) noexcept;
 
+  // Starts again from the configured initial mode with no history (sample time, streaks,
+  // plan, holds), keeping the parameters and the counters: for a sample source that has
+  // restarted its clock.
+  void restart() noexcept;
+
   // Commands (validated now; REORIENT is planned at the next step from the state measured
   // there, so t0 is that step's time). A rejected command changes nothing.
   Status request_mode(Mode m) noexcept;  // STANDBY, STABILIZE or SAFE
@@ -174,6 +179,7 @@ class Controller {
     Status first_error = Status::kOk;
   };
 
+  void reset_state() noexcept;
   void sanitize(const ControllerInputs& in, Sanitized& s) noexcept;
   Status pointing_state(const Sanitized& s, VectorState& vs, double& range_m) const noexcept;
   Status start_plan(double t_s, const VectorState& vs) noexcept;

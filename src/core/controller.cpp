@@ -146,6 +146,12 @@ ValidationResult Controller::configure(const ControllerParams& params) noexcept 
   s_G_ = geodetic_to_ecef(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad,
                           p_.guidance.station_height_m);
   configured_ = true;
+  reset_state();
+  counters_ = ControllerCounters{};
+  return v;
+}
+
+void Controller::reset_state() noexcept {
   commanded_ = p_.initial_mode;
   active_ = p_.initial_mode;
   fault_safe_ = false;
@@ -159,8 +165,12 @@ ValidationResult Controller::configure(const ControllerParams& params) noexcept 
   reorient_pending_ = false;
   plan_.clear();
   hold_goal_B_ = p_.e_B;
-  counters_ = ControllerCounters{};
-  return v;
+}
+
+void Controller::restart() noexcept {
+  if (configured_) {
+    reset_state();
+  }
 }
 
 void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {

@@ -119,7 +119,8 @@ bool Executive::process_sample(const acs_msg_SensorSample& s, std::int64_t now, 
   // sensor process: start afresh rather than refuse everything it sends.
   if (s.sequence_number == 1 && gate_.last_sequence() > 1) {
     gate_.reset();
-    (void)controller_.configure(cfg_.controller);
+    controller_.restart();  // counters are kept: nothing is lost from the health report
+    ++health_.peer_restarts;
   }
   const SampleVerdict v = gate_.check(s.sequence_number, s.t_ns);
   health_.samples_missing = gate_.counters().missing;

@@ -24,6 +24,7 @@ struct TaskHealth {
   std::uint64_t torques_published = 0;
   std::uint64_t publish_errors = 0;
   std::uint64_t link_losses = 0;        // sample timeouts
+  std::uint64_t peer_restarts = 0;      // the sample source started again (sequence 1)
   bool link_ok = false;
 };
 

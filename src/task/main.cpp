@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "acs_task: stopped: cycles %llu, slips %llu, max exec %lld ns, received %llu, "
                "stale %llu, rejected %llu, out of order %llu, missing %llu, commands %llu/%llu, "
-               "link losses %llu\n",
+               "link losses %llu, peer restarts %llu\n",
                static_cast<unsigned long long>(h.cycles),
                static_cast<unsigned long long>(h.cycle_slips),
                static_cast<long long>(h.max_exec_ns),
@@ -164,7 +164,8 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(h.samples_missing),
                static_cast<unsigned long long>(h.commands_accepted),
                static_cast<unsigned long long>(h.commands_rejected),
-               static_cast<unsigned long long>(h.link_losses));
+               static_cast<unsigned long long>(h.link_losses),
+               static_cast<unsigned long long>(h.peer_restarts));
   io.close();
   return rc;
 }

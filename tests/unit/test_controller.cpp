@@ -241,6 +241,19 @@ TEST(ControllerInputs, TimeGoingBackwardsIsRejected) {
   EXPECT_EQ(ctl.step(valid_inputs(1'100'000'000), out), Status::kOk);
 }
 
+TEST(ControllerInputs, RestartAcceptsAClockThatStartsAgainAndKeepsCounters) {
+  Controller ctl;
+  ASSERT_EQ(ctl.configure(example1_params()).status, Status::kOk);
+  ControllerOutputs out;
+  ASSERT_EQ(ctl.step(valid_inputs(100'000'000'000), out), Status::kOk);
+  ASSERT_EQ(ctl.step(valid_inputs(0), out), Status::kTimeNotIncreasing);
+  ctl.restart();
+  EXPECT_EQ(ctl.step(valid_inputs(0), out), Status::kOk);
+  EXPECT_EQ(ctl.counters().steps, 3u);
+  EXPECT_EQ(ctl.counters().inputs_rejected, 1u);
+  EXPECT_EQ(ctl.mode(), Mode::kStabilize);
+}
+
 TEST(ControllerInputs, MissingNavigationFixIsBridgedForNavHold) {
   Controller ctl;
   const ControllerParams p = example1_params();  // nav_hold_s = 2 s
