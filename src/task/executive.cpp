@@ -230,8 +230,13 @@ void Executive::publish_health() noexcept {
 }
 
 void Executive::maybe_publish_health(bool force) noexcept {
-  const bool due_cycles = health_.cycles - cycles_at_last_health_ >= cfg_.executive.health_every_cycles;
-  const bool due_time = now_ns() - last_health_ns_ >= 1'000'000'000LL;
+  // Every health_every_cycles cycles, but at most 10 times per wall second (lockstep runs
+  // thousands of cycles a second: health there would cost more than the control), and at
+  // least once a wall second.
+  const std::int64_t since = now_ns() - last_health_ns_;
+  const bool due_cycles = health_.cycles - cycles_at_last_health_ >= cfg_.executive.health_every_cycles &&
+                          since >= 100'000'000LL;
+  const bool due_time = since >= 1'000'000'000LL;
   if (force || due_cycles || due_time) {
     publish_health();
   }
@@ -294,7 +299,10 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
 
 int Executive::run_lockstep(const std::atomic<bool>& stop) noexcept {
   while (!stop.load(std::memory_order_relaxed)) {
-    (void)io_->wait_for_data(100'000'000LL);
+    const bool got = io_->wait_for_data(100'000'000LL);
+    if (!got && health_.cycles != cycles_at_last_health_) {
+      publish_health();  // the simulator paused or finished: report the final counts now
+    }
     handle_commands();
     const int n = io_->take_samples(samples_, DdsIo::kMaxTake);
     if (n < 0) {

@@ -1,6 +1,7 @@
 # Integration tests: real processes over Cyclone DDS on loopback (config/cyclonedds-loopback.xml).
 # The task built with the allocation probe (counts heap use on the control thread).
-add_executable(acs_task_probe ${PROJECT_SOURCE_DIR}/src/task/main.cpp alloc_probe.cpp)
+add_executable(acs_task_probe ${PROJECT_SOURCE_DIR}/src/task/main.cpp alloc_probe.cpp
+  ../support/malloc_interposer.cpp)
 target_link_libraries(acs_task_probe PRIVATE acs::task_dds ${CMAKE_DL_LIBS})
 # The probe names the calling code in its report: export the executable's symbols.
 set_target_properties(acs_task_probe PROPERTIES ENABLE_EXPORTS ON)

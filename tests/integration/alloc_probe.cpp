@@ -15,13 +15,7 @@
 #include <cstdio>
 #include <cstring>
 
-extern "C" {
-void* __libc_malloc(std::size_t n);
-void* __libc_calloc(std::size_t n, std::size_t m);
-void* __libc_realloc(void* p, std::size_t n);
-void* __libc_memalign(std::size_t a, std::size_t n);
-void __libc_free(void* p);
-}
+#include "../support/malloc_interposer.hpp"
 
 namespace {
 thread_local bool t_counting = false;
@@ -40,8 +34,13 @@ bool called_from_cyclone() {
   }
   return false;
 }
+}  // namespace
 
-inline void note() {
+namespace acs::test {
+
+// Every C allocation on any thread (tests/support/malloc_interposer.cpp; operator new goes
+// through malloc): counted while counting is on for the calling thread, the control thread.
+void note_allocation() noexcept {
   if (t_counting) {
     t_counting = false;  // the attribution itself must not count (nor recurse)
     g_count.fetch_add(1, std::memory_order_relaxed);
@@ -51,36 +50,8 @@ inline void note() {
     t_counting = true;
   }
 }
-}  // namespace
 
-extern "C" {
-void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t m) {
-  note();
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-void* aligned_alloc(std::size_t a, std::size_t n) {
-  note();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** out, std::size_t a, std::size_t n) {
-  note();
-  void* p = __libc_memalign(a, n);
-  if (p == nullptr) {
-    return 12;
-  }
-  *out = p;
-  return 0;
-}
-void free(void* p) { __libc_free(p); }
-}
+}  // namespace acs::test
 
 namespace acs::task {
 

@@ -16,8 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "scenario_test_support.hpp"
+
 namespace {
 
+using namespace scenario_test;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -83,15 +86,6 @@ Outcome run(const std::vector<std::string>& args, const fs::path& cwd) {
 }
 
 json summary(const fs::path& dir) { return json::parse(slurp(dir / "summary.json")); }
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> v;
-  std::stringstream ss(text);
-  for (std::string l; std::getline(ss, l);) {
-    v.push_back(l);
-  }
-  return v;
-}
 
 std::size_t fields(const std::string& line) {
   return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
@@ -281,36 +275,10 @@ TEST(AcsSimCli, AnOutputDirectoryThatCannotBeCreatedIsARuntimeFailure) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Bad scenarios: each is a valid base with one line changed or appended.
+// Bad scenarios: each is a valid base (scenario_test_support.hpp) with one line changed or
+// appended.
 std::vector<std::string> base_lines(const std::string& controller) {
-  return {
-      "[scenario]",                                                              // 1
-      "name = \"bad\"",                                                          // 2
-      "controller_config = \"" + controller + "\"",                              // 3
-      "duration_s = 10.0",                                                       // 4
-      "seed = 3",                                                                // 5
-      "",                                                                        // 6
-      "[initial]",                                                               // 7
-      "lambda_IB = [0.670900566645541, -0.077273729904976, -0.1628015368791540, "
-      "-0.719316939833235]",                                                     // 8
-      "omega_BI_B = [0.0, 0.001, 0.0]",                                          // 9
-      "",                                                                        // 10
-      "[orbit]",                                                                 // 11
-      "a_m = 7028.0e3",                                                          // 12
-      "e = 0.001",                                                               // 13
-      "i_rad = 1.439897",                                                        // 14
-      "raan_rad = 1.523599",                                                     // 15
-      "argp_rad = 0.0",                                                          // 16
-      "mean_anomaly_rad = 1.23",                                                 // 17
-      "",                                                                        // 18
-      "[earth]",                                                                 // 19
-      "theta0_deg = 0.0",                                                        // 20
-      "",                                                                        // 21
-      "[target]",                                                                // 22
-      "kind = \"ground_station\"",                                               // 23
-      "lat_deg = 45.0",                                                          // 24
-      "lon_deg = 60.0",                                                          // 25
-  };
+  return scenario_lines("bad", controller);
 }
 
 struct BadCase {
@@ -356,21 +324,12 @@ class AcsSimBadScenario : public ::testing::TestWithParam<BadCase> {};
 TEST_P(AcsSimBadScenario, ExitsWith2AndPointsAtTheLine) {
   const BadCase& c = GetParam();
   const fs::path d = temp_dir();
-  std::vector<std::string> lines = base_lines(kSource + "/config/acs.toml");
-  if (c.line > 0) {
-    lines.at(static_cast<std::size_t>(c.line - 1)) = c.text;
-  } else {
-    std::stringstream ss(c.text);
-    for (std::string l; std::getline(ss, l);) {
-      lines.push_back(l);
-    }
-  }
-  std::string text;
-  for (const std::string& l : lines) {
-    text += l + "\n";
-  }
+  const std::vector<std::string> base = base_lines(kSource + "/config/acs.toml");
+  // line 0: append `text` (split on '\n')
+  const std::vector<std::string> lines =
+      c.line > 0 ? with(base, c.line, c.text) : plus(base, lines_of(c.text));
   const std::string file = std::string(c.name) + ".toml";
-  std::ofstream(d / file) << text;
+  std::ofstream(d / file) << join(lines);
   const Outcome r = run({"--scenario", file, "--out", "o"}, d);
   EXPECT_EQ(r.rc, 2) << r.err;
   std::string where = file + ":" + std::to_string(c.error_line) + ":";
@@ -403,12 +362,7 @@ TEST(AcsSimBadScenario, ABadControllerConfigReportsTheTaskLoadersLine) {
   }
   ASSERT_GT(bad_line, 0);
   std::ofstream(d / "ctrl.toml") << ctrl;
-  std::vector<std::string> lines = base_lines("ctrl.toml");  // relative to the scenario file
-  std::string text;
-  for (const std::string& l : lines) {
-    text += l + "\n";
-  }
-  std::ofstream(d / "s.toml") << text;
+  std::ofstream(d / "s.toml") << join(base_lines("ctrl.toml"));  // relative to the scenario file
   const Outcome r = run({"--scenario", "s.toml", "--out", "o"}, d);
   EXPECT_EQ(r.rc, 2);
   const std::string where = (d / "ctrl.toml").string() + ":" + std::to_string(bad_line) + ":";

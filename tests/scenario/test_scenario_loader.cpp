@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "acs_sim/scenario.hpp"
+#include "scenario_test_support.hpp"
 
 namespace {
 
+using namespace scenario_test;
 using acs::sim::ScenarioSpec;
 using acs::sim::Vec3;
 constexpr double kPi = 3.14159265358979323846;
@@ -30,45 +32,8 @@ ScenarioSpec load_ok(const std::string& file) {
   return spec;
 }
 
-// A small valid scenario; tests edit single lines (1-based numbers in the comments).
-std::vector<std::string> base_lines() {
-  return {
-      "[scenario]",                                                    // 1
-      "name = \"unit\"",                                               // 2
-      "controller_config = \"../acs.toml\"",                           // 3
-      "duration_s = 10.0",                                             // 4
-      "seed = 3",                                                      // 5
-      "",                                                              // 6
-      "[initial]",                                                     // 7
-      "lambda_IB = [0.670900566645541, -0.077273729904976, -0.1628015368791540, "
-      "-0.719316939833235]",                                           // 8
-      "omega_BI_B = [0.0, 0.001, 0.0]",                                // 9
-      "",                                                              // 10
-      "[orbit]",                                                       // 11
-      "a_m = 7028.0e3",                                                // 12
-      "e = 0.001",                                                     // 13
-      "i_rad = 1.439897",                                              // 14
-      "raan_rad = 1.523599",                                           // 15
-      "argp_rad = 0.0",                                                // 16
-      "mean_anomaly_rad = 1.23",                                       // 17
-      "",                                                              // 18
-      "[earth]",                                                       // 19
-      "theta0_deg = 0.0",                                              // 20
-      "",                                                              // 21
-      "[target]",                                                      // 22
-      "kind = \"ground_station\"",                                     // 23
-      "lat_deg = 45.0",                                                // 24
-      "lon_deg = 60.0",                                                // 25
-  };
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const std::string& l : lines) {
-    s += l + "\n";
-  }
-  return s;
-}
+// A small valid scenario; tests edit single lines (see scenario_test_support.hpp).
+std::vector<std::string> base_lines() { return scenario_lines("unit", "../acs.toml"); }
 
 bool parse(const std::vector<std::string>& lines, ScenarioSpec& spec, std::string& err) {
   return acs::sim::parse_scenario(join(lines), "unit.toml", kScenarios, spec, err);
@@ -89,17 +54,6 @@ void expect_error(const std::vector<std::string>& lines, int line, int column,
   if (!reason_part.empty()) {
     EXPECT_NE(err.find(reason_part), std::string::npos) << err;
   }
-}
-
-std::vector<std::string> with(std::vector<std::string> lines, int line, const std::string& text) {
-  lines.at(static_cast<std::size_t>(line - 1)) = text;
-  return lines;
-}
-
-std::vector<std::string> plus(std::vector<std::string> lines,
-                              const std::vector<std::string>& more) {
-  lines.insert(lines.end(), more.begin(), more.end());
-  return lines;
 }
 
 // ---------------------------------------------------------------------------------------------

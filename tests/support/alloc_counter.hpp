@@ -1,6 +1,7 @@
 // Counts every heap allocation made by the process while counting is on: operator new (all
 // forms, through malloc) and the C allocation functions, interposed over glibc's.
-// Link tests/support/alloc_counter.cpp into exactly one test program to use it.
+// Link tests/support/alloc_counter.cpp and tests/support/malloc_interposer.cpp into exactly one
+// test program to use it.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,7 @@
 # --- core ---
-acs_add_gtest(test_controller SOURCES test_controller.cpp ../support/alloc_counter.cpp LIBS acs::core)
+acs_add_gtest(test_controller
+  SOURCES test_controller.cpp ../support/alloc_counter.cpp ../support/malloc_interposer.cpp
+  LIBS acs::core)
 
 # --- core math (formulas vs independent computations) ---
 acs_add_gtest(test_core_math

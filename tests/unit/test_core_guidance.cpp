@@ -17,9 +17,11 @@
 #include "acs/guidance.hpp"
 #include "acs/quaternion.hpp"
 #include "acs/vector_model.hpp"
+#include "core_test_support.hpp"
 
 namespace {
 
+using namespace core_test;
 using acs::Mat3;
 using acs::Quat;
 using acs::Status;
@@ -29,61 +31,6 @@ namespace odeint = boost::numeric::odeint;
 constexpr double kPi = std::numbers::pi;
 constexpr double kMu = 3.986005e14;
 constexpr double kEarthRate = 7.292115e-5;
-
-// ---- The test's own quaternion algebra (scalar first, Hamilton product) -------------------
-struct TQ {
-  double w = 1.0;
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
-};
-TQ from_core(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-Quat to_core(const TQ& q) { return Quat(q.w, q.x, q.y, q.z); }
-TQ pure(const Vec3& v) { return {0.0, v[0], v[1], v[2]}; }
-Vec3 vec(const TQ& q) { return Vec3(q.x, q.y, q.z); }
-TQ conj(const TQ& q) { return {q.w, -q.x, -q.y, -q.z}; }
-TQ scale(const TQ& q, double s) { return {s * q.w, s * q.x, s * q.y, s * q.z}; }
-double qnorm(const TQ& q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
-TQ mul(const TQ& a, const TQ& b) {
-  TQ r;
-  r.w = a.w * b.w - (a.x * b.x + a.y * b.y + a.z * b.z);
-  r.x = a.w * b.x + b.w * a.x + (a.y * b.z - a.z * b.y);
-  r.y = a.w * b.y + b.w * a.y + (a.z * b.x - a.x * b.z);
-  r.z = a.w * b.z + b.w * a.z + (a.x * b.y - a.y * b.x);
-  return r;
-}
-Vec3 sandwich_to_body(const TQ& lam, const Vec3& v) {
-  return vec(mul(mul(conj(lam), pure(v)), lam));
-}
-TQ exp_half(const Vec3& w, double t) {
-  const double n = w.norm();
-  const double h = 0.5 * n * t;
-  const double s = std::sin(h) / n;
-  return {std::cos(h), s * w[0], s * w[1], s * w[2]};
-}
-
-template <class F>
-auto fd1(F f, double t, double h) {
-  using V = std::decay_t<decltype(f(t))>;
-  const V a = f(t - 2 * h), b = f(t - h), c = f(t + h), d = f(t + 2 * h);
-  return V((a - 8.0 * b + 8.0 * c - d) / (12.0 * h));
-}
-template <class F>
-auto fd2(F f, double t, double h) {
-  using V = std::decay_t<decltype(f(t))>;
-  const V a = f(t - 2 * h), b = f(t - h), m = f(t), c = f(t + h), d = f(t + 2 * h);
-  return V((-a + 16.0 * b - 30.0 * m + 16.0 * c - d) / (12.0 * h * h));
-}
-
-::testing::AssertionResult near_rel(const Vec3& got, const Vec3& want, double rel,
-                                    double abs_floor = 0.0) {
-  const double err = (got - want).norm();
-  const double lim = rel * std::max(got.norm(), want.norm()) + abs_floor;
-  if (err <= lim) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "got " << got.transpose() << " want " << want.transpose() << " |err| " << err
-         << " > " << lim << " (rel err " << err / std::max(want.norm(), 1e-300) << ")";
-}
 
 // Rz(θ): active rotation about z. G is I turned by +θ: v_G = Rz(θ)ᵀ v_I.
 Mat3 rz(double th) {

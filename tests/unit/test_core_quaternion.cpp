@@ -1,6 +1,6 @@
 // Core math, part 1: quaternion and frame helpers (include/acs/quaternion.hpp) against an
-// explicit scalar-first Hamilton product written out in this file, closed-form rotations and
-// finite differences. Nothing here calls the core to check the core.
+// explicit scalar-first Hamilton product written out in the tests (core_test_support.hpp),
+// closed-form rotations and finite differences. Nothing here calls the core to check the core.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,74 +10,16 @@
 #include <random>
 
 #include "acs/quaternion.hpp"
+#include "core_test_support.hpp"
 
 namespace {
 
+using namespace core_test;
 using acs::Quat;
 using acs::Status;
 using acs::Vec3;
 
 constexpr double kPi = std::numbers::pi;
-
-// ---- The test's own quaternion algebra (scalar first, Hamilton product) -------------------
-struct TQ {
-  double w = 1.0;
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
-};
-
-TQ from_core(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
-Quat to_core(const TQ& q) { return Quat(q.w, q.x, q.y, q.z); }
-TQ pure(const Vec3& v) { return {0.0, v[0], v[1], v[2]}; }
-Vec3 vec(const TQ& q) { return Vec3(q.x, q.y, q.z); }
-TQ conj(const TQ& q) { return {q.w, -q.x, -q.y, -q.z}; }
-TQ scale(const TQ& q, double s) { return {s * q.w, s * q.x, s * q.y, s * q.z}; }
-double qnorm(const TQ& q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
-
-// (a0 + a)(b0 + b) = a0 b0 − a·b + a0 b + b0 a + a × b, every component written out.
-TQ mul(const TQ& a, const TQ& b) {
-  TQ r;
-  r.w = a.w * b.w - (a.x * b.x + a.y * b.y + a.z * b.z);
-  r.x = a.w * b.x + b.w * a.x + (a.y * b.z - a.z * b.y);
-  r.y = a.w * b.y + b.w * a.y + (a.z * b.x - a.x * b.z);
-  r.z = a.w * b.z + b.w * a.z + (a.x * b.y - a.y * b.x);
-  return r;
-}
-
-// v_B = Λ̃ ∘ v ∘ Λ with the test's product.
-Vec3 sandwich_to_body(const TQ& lam, const Vec3& v) { return vec(mul(mul(conj(lam), pure(v)), lam)); }
-// v_R = Λ ∘ v ∘ Λ̃.
-Vec3 sandwich_to_ref(const TQ& lam, const Vec3& v) { return vec(mul(mul(lam, pure(v)), conj(lam))); }
-
-// Closed-form exponential exp(ω t / 2) of a constant rate ω.
-TQ exp_half(const Vec3& w, double t) {
-  const double n = w.norm();
-  const double h = 0.5 * n * t;
-  const double s = std::sin(h) / n;
-  return {std::cos(h), s * w[0], s * w[1], s * w[2]};
-}
-
-struct Rng {
-  explicit Rng(std::uint64_t seed) : g(seed) {}
-  double uni(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
-  double gauss() { return std::normal_distribution<double>(0.0, 1.0)(g); }
-  Vec3 vec3(double lo, double hi) { return Vec3(uni(lo, hi), uni(lo, hi), uni(lo, hi)); }
-  Vec3 unit3() {
-    Vec3 v(gauss(), gauss(), gauss());
-    return v / v.norm();
-  }
-  TQ unit_quat() {
-    TQ q{gauss(), gauss(), gauss(), gauss()};
-    return scale(q, 1.0 / qnorm(q));
-  }
-  std::mt19937_64 g;
-};
-
-double max_abs_diff(const TQ& a, const TQ& b) {
-  return std::max({std::fabs(a.w - b.w), std::fabs(a.x - b.x), std::fabs(a.y - b.y),
-                   std::fabs(a.z - b.z)});
-}
 
 // ---- Hamilton product ----------------------------------------------------------------------
 TEST(CoreQuaternion, HamiltonBasisIdentities) {

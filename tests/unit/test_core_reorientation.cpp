@@ -13,10 +13,13 @@
 #include <type_traits>
 #include <vector>
 
+#include "../support/example2_boundary.hpp"
 #include "acs/reorientation.hpp"
+#include "core_test_support.hpp"
 
 namespace {
 
+using namespace core_test;
 using acs::BoundaryConditions;
 using acs::CubicSegment;
 using acs::PlanPoint;
@@ -24,36 +27,9 @@ using acs::PlannerLimits;
 using acs::ReorientationPlan;
 using acs::Status;
 using acs::Vec3;
+using acs::test::example2_boundary;
 
 constexpr double kPi = std::numbers::pi;
-
-::testing::AssertionResult near_rel(const Vec3& got, const Vec3& want, double rel,
-                                    double abs_floor = 0.0) {
-  const double err = (got - want).norm();
-  const double lim = rel * std::max(got.norm(), want.norm()) + abs_floor;
-  if (err <= lim) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "got " << got.transpose() << " want " << want.transpose() << " |err| " << err
-         << " > " << lim;
-}
-
-template <class F>
-auto fd1(F f, double t, double h) {
-  using V = std::decay_t<decltype(f(t))>;
-  const V a = f(t - 2 * h), b = f(t - h), c = f(t + h), d = f(t + 2 * h);
-  return V((a - 8.0 * b + 8.0 * c - d) / (12.0 * h));
-}
-
-BoundaryConditions example2() {
-  BoundaryConditions bc;
-  bc.t0_s = 0.0;
-  bc.t1_s = 1000.0;
-  bc.q_B_t0 = Vec3(-0.162161484770419, 0.635129976541619, -0.755191078969618);
-  bc.q_B_dot_t0 = Vec3(0.296186315679564, -0.828484883752114, -0.760371266945204) * 1e-4;
-  bc.q_B_t1 = Vec3(0.25, 0.433012701892219, -0.866025403784439);
-  bc.q_B_dot_t1 = Vec3::Zero();
-  return bc;
-}
 
 PlanPoint at(const ReorientationPlan& p, double t) {
   PlanPoint pt;
@@ -120,7 +96,7 @@ double brute_min_delta(const ReorientationPlan& p, int n = 400000) {
 
 // ---- Example 2 -----------------------------------------------------------------------------
 TEST(CoreReorientation, Example2PlanMeetsBoundaryConditions) {
-  const BoundaryConditions bc = example2();
+  const BoundaryConditions bc = example2_boundary();
   ReorientationPlan p;
   ASSERT_EQ(p.build(bc, PlannerLimits{}), Status::kOk);
   EXPECT_TRUE(p.valid());
@@ -135,7 +111,7 @@ TEST(CoreReorientation, Example2PlanMeetsBoundaryConditions) {
 
 TEST(CoreReorientation, Example2DerivativesMatchFiniteDifferences) {
   ReorientationPlan p;
-  ASSERT_EQ(p.build(example2(), PlannerLimits{}), Status::kOk);
+  ASSERT_EQ(p.build(example2_boundary(), PlannerLimits{}), Status::kOk);
   for (double t : {3.0, 100.0, 250.5, 500.0, 777.0, 996.0}) {
     expect_derivatives_consistent(p, t, 1.0);
   }
@@ -149,7 +125,7 @@ TEST(CoreReorientation, Example2DerivativesMatchFiniteDifferences) {
 
 TEST(CoreReorientation, Example2DeltaMinMatchesBruteForce) {
   ReorientationPlan p;
-  ASSERT_EQ(p.build(example2(), PlannerLimits{}), Status::kOk);
+  ASSERT_EQ(p.build(example2_boundary(), PlannerLimits{}), Status::kOk);
   const double brute = brute_min_delta(p);
   EXPECT_NEAR(p.delta_min(), brute, 1e-9);
   EXPECT_NEAR(at(p, p.t_delta_min_s()).x.norm(), p.delta_min(), 1e-15);
@@ -216,7 +192,7 @@ TEST(CoreReorientation, BuildRejectsBadBoundaryConditions) {
   };
   std::vector<Case> cases;
   auto add = [&](const char* what, auto edit, Status want) {
-    BoundaryConditions bc = example2();
+    BoundaryConditions bc = example2_boundary();
     edit(bc);
     cases.push_back({what, bc, want});
   };
@@ -244,7 +220,7 @@ TEST(CoreReorientation, BuildRejectsBadBoundaryConditions) {
       Status::kOutOfRange);
   for (const Case& c : cases) {
     ReorientationPlan p;
-    ASSERT_EQ(p.build(example2(), lim), Status::kOk);  // a valid plan first...
+    ASSERT_EQ(p.build(example2_boundary(), lim), Status::kOk);  // a valid plan first...
     EXPECT_EQ(p.build(c.bc, lim), c.want) << c.what;
     EXPECT_FALSE(p.valid()) << c.what;                 // ...is invalidated by a failed build
     PlanPoint pt;
@@ -253,7 +229,7 @@ TEST(CoreReorientation, BuildRejectsBadBoundaryConditions) {
     EXPECT_TRUE(pt.qhat_B.allFinite() && pt.uhat_B.allFinite() && pt.x.allFinite()) << c.what;
   }
   // A radial rate at rounding level is accepted (and removed).
-  BoundaryConditions bc = example2();
+  BoundaryConditions bc = example2_boundary();
   bc.q_B_dot_t0 += 1e-13 * bc.q_B_t0;
   ReorientationPlan p;
   EXPECT_EQ(p.build(bc, lim), Status::kOk);
@@ -267,10 +243,10 @@ struct AntipodalCase {
 
 std::vector<AntipodalCase> antipodal_cases() {
   std::vector<AntipodalCase> out;
-  const Vec3 q0 = example2().q_B_t0.normalized();
+  const Vec3 q0 = example2_boundary().q_B_t0.normalized();
   const Vec3 m = Vec3(1, 0, 0).cross(q0).normalized();  // ⟂ q0
   const double a = 0.1 * kPi / 180.0;
-  BoundaryConditions bc = example2();
+  BoundaryConditions bc = example2_boundary();
   bc.q_B_t0 = q0;
   bc.q_B_dot_t0.setZero();
   bc.q_B_dot_t1.setZero();

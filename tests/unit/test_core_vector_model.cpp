@@ -22,91 +22,16 @@
 #include "acs/limits.hpp"
 #include "acs/unit_vector.hpp"
 #include "acs/vector_model.hpp"
+#include "core_test_support.hpp"
 
 namespace {
 
+using namespace core_test;
 using acs::Mat3;
 using acs::Quat;
 using acs::Status;
 using acs::Vec3;
 namespace odeint = boost::numeric::odeint;
-
-// ---- The test's own quaternion algebra (scalar first, Hamilton product) -------------------
-struct TQ {
-  double w = 1.0;
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
-};
-Quat to_core(const TQ& q) { return Quat(q.w, q.x, q.y, q.z); }
-TQ pure(const Vec3& v) { return {0.0, v[0], v[1], v[2]}; }
-Vec3 vec(const TQ& q) { return Vec3(q.x, q.y, q.z); }
-TQ conj(const TQ& q) { return {q.w, -q.x, -q.y, -q.z}; }
-TQ add(const TQ& a, const TQ& b) { return {a.w + b.w, a.x + b.x, a.y + b.y, a.z + b.z}; }
-TQ scale(const TQ& q, double s) { return {s * q.w, s * q.x, s * q.y, s * q.z}; }
-double qnorm(const TQ& q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
-TQ mul(const TQ& a, const TQ& b) {
-  TQ r;
-  r.w = a.w * b.w - (a.x * b.x + a.y * b.y + a.z * b.z);
-  r.x = a.w * b.x + b.w * a.x + (a.y * b.z - a.z * b.y);
-  r.y = a.w * b.y + b.w * a.y + (a.z * b.x - a.x * b.z);
-  r.z = a.w * b.z + b.w * a.z + (a.x * b.y - a.y * b.x);
-  return r;
-}
-Vec3 sandwich_to_body(const TQ& lam, const Vec3& v) {
-  return vec(mul(mul(conj(lam), pure(v)), lam));
-}
-// C_BR: v_B = C v_R, built column by column from the sandwich.
-Mat3 dcm_to_body(const TQ& lam) {
-  Mat3 c;
-  for (int i = 0; i < 3; ++i) c.col(i) = sandwich_to_body(lam, Vec3::Unit(i));
-  return c;
-}
-Mat3 skew(const Vec3& w) {
-  Mat3 s;
-  s << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-  return s;
-}
-
-struct Rng {
-  explicit Rng(std::uint64_t seed) : g(seed) {}
-  double uni(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
-  double gauss() { return std::normal_distribution<double>(0.0, 1.0)(g); }
-  Vec3 vec3(double lo, double hi) { return Vec3(uni(lo, hi), uni(lo, hi), uni(lo, hi)); }
-  Vec3 unit3() {
-    Vec3 v(gauss(), gauss(), gauss());
-    return v / v.norm();
-  }
-  TQ unit_quat() {
-    TQ q{gauss(), gauss(), gauss(), gauss()};
-    return scale(q, 1.0 / qnorm(q));
-  }
-  std::mt19937_64 g;
-};
-
-// 4th-order central differences.
-template <class F>
-auto fd1(F f, double t, double h) {
-  using V = std::decay_t<decltype(f(t))>;
-  const V a = f(t - 2 * h), b = f(t - h), c = f(t + h), d = f(t + 2 * h);
-  return V((a - 8.0 * b + 8.0 * c - d) / (12.0 * h));
-}
-template <class F>
-auto fd2(F f, double t, double h) {
-  using V = std::decay_t<decltype(f(t))>;
-  const V a = f(t - 2 * h), b = f(t - h), m = f(t), c = f(t + h), d = f(t + 2 * h);
-  return V((-a + 16.0 * b - 30.0 * m + 16.0 * c - d) / (12.0 * h * h));
-}
-
-::testing::AssertionResult near_rel(const Vec3& got, const Vec3& want, double rel,
-                                    double abs_floor = 0.0) {
-  const double err = (got - want).norm();
-  const double lim = rel * std::max(got.norm(), want.norm()) + abs_floor;
-  if (err <= lim) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "got " << got.transpose() << " want " << want.transpose() << " |err| " << err
-         << " > " << lim << " (rel err " << err / std::max(want.norm(), 1e-300) << ")";
-}
 
 // A smooth unit vector in spherical coordinates with closed-form derivatives:
 // q = (cosθ cosφ, cosθ sinφ, sinθ), θ(t) = a0 + a1 t + a2 t² + A sin(W t), φ = b0 + b1 t + b2 t².
