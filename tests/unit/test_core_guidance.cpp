@@ -11,7 +11,6 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <type_traits>
 #include <vector>
 
 #include "acs/guidance.hpp"

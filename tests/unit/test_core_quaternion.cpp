@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
 
 #include "acs/quaternion.hpp"
 #include "core_test_support.hpp"

@@ -10,7 +10,6 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <type_traits>
 #include <vector>
 
 #include "../support/example2_boundary.hpp"

@@ -16,8 +16,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
-#include <type_traits>
 
 #include "acs/limits.hpp"
 #include "acs/unit_vector.hpp"
