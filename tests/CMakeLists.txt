@@ -7,7 +7,9 @@ function(acs_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  # Same floating-point contraction rule as the flight code, so that a test's own reference
+  # arithmetic rounds the same way on every target (GCC fuses a*b+c on Arm by default).
+  target_compile_options(${name} PRIVATE -Wall -Wextra -ffp-contract=off)
   set(_labels unit)
   if(ARG_LABELS)
     set(_labels ${ARG_LABELS})

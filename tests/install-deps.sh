@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project needs, only those missing (apt-get; sudo when
-# not root). Usage: tests/install-deps.sh [--cross]   (--cross: the cross-compilation set too)
+# not root). Usage: tests/install-deps.sh   (the cross-compilation set: toolchains/setup.sh)
 set -euo pipefail
 
 packages=(

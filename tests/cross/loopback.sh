@@ -13,7 +13,7 @@
 #   ACS_DOMAIN + 1), ACS_CROSS_OUT (default out/cross-loopback), ACS_CROSS_TIMEOUT (seconds
 #   per run before the task is killed, default 900).
 set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd -P)
 # Directories given on the command line are relative to the caller's directory.
 host_build=$(realpath -m "${1:-$root/build/host}")
 a64_build=$(realpath -m "${2:-$root/build/aarch64}")
