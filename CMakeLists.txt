@@ -28,6 +28,13 @@ option(ACS_BUILD_BENCH "Build the Google Benchmark programs" ${ACS_HOSTED})
 # Cortex-M7 program (run under qemu-system-arm) in a bare-metal one.
 option(ACS_BUILD_TARGET_TESTS "Build the target test vectors (tests/target)" ON)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target (host builds; see README).
+option(ACS_SANITIZE "Build with -fsanitize=address,undefined (no recovery)" OFF)
+if(ACS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # DDS is for hosted targets (the task, the simulator bridge); a bare-metal build leaves it out.

@@ -367,6 +367,11 @@ TEST(LoopbackRealtime, FiftyHertzForTenSecondsKeepsRate) {
   stop_task(task, log);
 }
 
+#ifdef ACS_NO_ALLOC_COUNT
+TEST(LoopbackHeap, NoAllocationOnTheControlThreadAfterWarmup) {
+  GTEST_SKIP() << "sanitizer build: ASan replaces malloc; the probe runs in ordinary builds";
+}
+#else
 TEST(LoopbackHeap, NoAllocationOnTheControlThreadAfterWarmup) {
   const auto task_cfg = acs::test::load_task_config_or_fail("acs.toml");
   ChildProcess task;
@@ -398,5 +403,7 @@ TEST(LoopbackHeap, NoAllocationOnTheControlThreadAfterWarmup) {
   // mean Cyclone allocates in its steady state: a regression worth knowing about.
   EXPECT_LE(cyclone, 105u);
 }
+
+#endif
 
 }  // namespace

@@ -1,7 +1,14 @@
 # --- core ---
-acs_add_gtest(test_controller
-  SOURCES test_controller.cpp ../support/alloc_counter.cpp ../support/malloc_interposer.cpp
-  LIBS acs::core)
+if(ACS_SANITIZE)
+  # ASan owns malloc: the counting interposer cannot sit beside it, so the heap tests are
+  # skipped (they run in every ordinary build).
+  acs_add_gtest(test_controller SOURCES test_controller.cpp LIBS acs::core)
+  target_compile_definitions(test_controller PRIVATE ACS_NO_ALLOC_COUNT=1)
+else()
+  acs_add_gtest(test_controller
+    SOURCES test_controller.cpp ../support/alloc_counter.cpp ../support/malloc_interposer.cpp
+    LIBS acs::core)
+endif()
 
 # --- core math (formulas vs independent computations) ---
 acs_add_gtest(test_core_math

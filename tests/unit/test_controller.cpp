@@ -7,7 +7,9 @@
 #include <random>
 #include <vector>
 
+#ifndef ACS_NO_ALLOC_COUNT
 #include "../support/alloc_counter.hpp"
+#endif
 #include "acs/controller.hpp"
 #include "acs/quaternion.hpp"
 
@@ -455,6 +457,7 @@ TEST(ControllerModes, AntipodalStartEscapesWithoutNaN) {
 
 // ---------------------------------------------------------------- no heap
 
+#ifndef ACS_NO_ALLOC_COUNT
 TEST(ControllerHeap, CounterSeesAllocations) {
   // Both routes must be seen: the C allocator and operator new (through a container).
   void* (*volatile alloc)(std::size_t) = &std::malloc;
@@ -497,5 +500,12 @@ TEST(ControllerHeap, NoAllocationIn10000StepsOfEachMode) {
     EXPECT_EQ(out.mode, static_cast<Mode>(mode));
   }
 }
+
+#else
+TEST(ControllerHeap, NoAllocationIn10000StepsOfEachMode) {
+  GTEST_SKIP() << "sanitizer build: ASan replaces malloc, allocations are counted in the "
+                  "ordinary build";
+}
+#endif
 
 }  // namespace
