@@ -169,8 +169,7 @@ TEST(LoopbackFaults, TaskKilledActuatorTimeoutZeroesTorque) {
   ChildProcess task;
   const std::string log = log_path("task_killed");
   ASSERT_TRUE(start_task(task, kSource + "/config/acs.toml", 13, log));
-  acs::sim::DdsPortConfig pc = port_config(13);
-  pc.reply_timeout_s = 0.1;
+  acs::sim::DdsPortConfig pc = port_config(13);  // generous while the task is alive
   acs::sim::DdsPort port;
   std::string err;
   ASSERT_TRUE(port.open(pc, &err)) << err;
@@ -180,6 +179,7 @@ TEST(LoopbackFaults, TaskKilledActuatorTimeoutZeroesTorque) {
     ASSERT_TRUE(r.reply_received) << "step " << i;
     ASSERT_GT(r.torque_applied_B_Nm.norm(), 0.0);
   }
+  port.set_reply_timeout(0.1);  // short once the task is gone: 30 steps take 3 s
   ASSERT_TRUE(task.signal(SIGKILL));
   int code = 0;
   ASSERT_TRUE(task.wait(5.0, code));

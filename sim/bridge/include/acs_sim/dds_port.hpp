@@ -49,6 +49,8 @@ class DdsPort final : public ControllerPort {
   // Sends a ModeCommand as given (its counter is set here) and waits for the task's answer:
   // true if accepted. For tests and operator tools that send kinds TimedCommand lacks.
   bool command_raw(acs_msg_ModeCommand m);
+  // Changes the lockstep reply timeout for the exchanges that follow.
+  void set_reply_timeout(double s) { cfg_.reply_timeout_s = s; }
   // Waits briefly for a final ControllerHealth (for the summary).
   void drain_health(double wait_s);
   const DdsPortStats& stats() const { return stats_; }
