@@ -16,9 +16,6 @@ dds_duration_t seconds_to_duration(double s) noexcept {
 void DdsIo::on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
   auto* self = static_cast<DdsIo*>(arg);
   self->alive_.store(status.alive_count);
-  if (status.not_alive_count_change > 0) {
-    self->lost_.fetch_add(static_cast<std::uint64_t>(status.not_alive_count_change));
-  }
 }
 
 bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char* err,

@@ -52,10 +52,8 @@ class DdsIo {
   // for waiting on data, never for pacing). Returns true if data is there.
   bool wait_for_data(std::int64_t timeout_ns) noexcept;
 
-  // Matched writers of the primary topic that are alive (liveliness), and the number of
-  // times one was lost.
+  // Matched writers of the primary topic that are alive (liveliness).
   std::uint32_t peers_alive() const noexcept { return alive_.load(); }
-  std::uint64_t peers_lost() const noexcept { return lost_.load(); }
   // Matched readers of our primary output (for start-up ordering: wait until the peer is
   // there before sending the first sample).
   std::uint32_t output_matched() const noexcept;
@@ -81,7 +79,6 @@ class DdsIo {
   dds_entity_t primary_condition_ = 0;
   dds_entity_t command_condition_ = 0;
   std::atomic<std::uint32_t> alive_{0};
-  std::atomic<std::uint64_t> lost_{0};
   std::int64_t last_source_ns_ = 0;
   dds_sample_info_t infos_[kMaxTake] = {};
   void* ptrs_[kMaxTake] = {};

@@ -72,9 +72,7 @@ struct Summary {
   std::uint64_t saturated_steps = 0;
   std::uint64_t commands_refused = 0;
   std::uint64_t actuator_timeouts = 0;
-  double simulated_s = 0.0;
-  double wall_s = 0.0;
-  std::string status = "ok";
+  double simulated_s = 0.0;         // the caller measures the wall time
 };
 
 class Simulation {
@@ -90,7 +88,7 @@ class Simulation {
   const Plant& plant() const { return plant_; }
   const SensorSuite& sensors() const { return sensors_; }
   std::uint64_t total_steps() const { return total_steps_; }
-  // Summary so far (call after the last step for the final one). wall_s is the caller's.
+  // Summary so far (call after the last step for the final one).
   Summary summary() const;
 
  private:
