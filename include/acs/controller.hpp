@@ -38,6 +38,12 @@ const char* to_string(Mode m) noexcept;
 enum class GuidanceKind : std::uint8_t { kInertialDirection = 0, kGroundStation = 1 };
 const char* to_string(GuidanceKind g) noexcept;
 
+// The pointing law of STABILIZE (and of the hold after a manoeuvre's t1): the paper's
+// Theorem 1 on the vector-motion model, or the traditional Lyapunov-based law on Euler's
+// equations (acs/lyapunov_pointing.hpp), a peer for comparison. Both use `stabilization`.
+enum class StabilizationLaw : std::uint8_t { kVectorModel = 0, kLyapunov = 1 };
+const char* to_string(StabilizationLaw l) noexcept;
+
 struct GuidanceParams {
   GuidanceKind kind = GuidanceKind::kGroundStation;
   Vec3 q_I = Vec3::UnitX();             // inertial target direction (unit)
@@ -51,7 +57,8 @@ struct GuidanceParams {
 struct ControllerParams {
   Mat3 J_B = Mat3::Identity();          // inertia tensor, kg·m², symmetric positive definite
   Vec3 e_B = Vec3::UnitZ();             // the pointed body axis (unit)
-  PdGains stabilization{};              // Theorem 1 gains
+  PdGains stabilization{};              // Theorem 1 gains (k1, k2 of the Lyapunov law too)
+  StabilizationLaw law = StabilizationLaw::kVectorModel;
   PdGains tracking{};                   // Theorem 2 tracking gains (83)
   Vec3 torque_limit_B_Nm = Vec3::Constant(1.0);  // per axis, > 0
   double spin_damping_per_s = 0.0;      // damping of the spin about q_B; 0 = off (as the paper)
@@ -184,6 +191,8 @@ class Controller {
   Status pointing_state(const Sanitized& s, VectorState& vs, double& range_m) const noexcept;
   Status start_plan(double t_s, const VectorState& vs) noexcept;
   Vec3 safe_torque(const Sanitized& s) const noexcept;
+  // The goal of the stabilization law: goal_B, or the antipodal escape goal near −goal_B.
+  Vec3 stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
   Vec3 stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
 
   ControllerParams p_{};

@@ -4,6 +4,7 @@ add_library(acs_core STATIC
   unit_vector.cpp
   vector_model.cpp
   stabilization.cpp
+  lyapunov_pointing.cpp
   reorientation.cpp
   guidance.cpp
   limits.cpp

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "acs/limits.hpp"
+#include "acs/lyapunov_pointing.hpp"
 #include "acs/quaternion.hpp"
 #include "acs/unit_vector.hpp"
 
@@ -47,6 +48,14 @@ const char* to_string(GuidanceKind g) noexcept {
   return "unknown";
 }
 
+const char* to_string(StabilizationLaw l) noexcept {
+  switch (l) {
+    case StabilizationLaw::kVectorModel: return "vector_model";
+    case StabilizationLaw::kLyapunov: return "lyapunov";
+  }
+  return "unknown";
+}
+
 ValidationResult validate(const ControllerParams& p) noexcept {
   // Inertia: finite, symmetric, positive definite and not near singular.
   if (!all_finite(p.J_B)) {
@@ -65,6 +74,9 @@ ValidationResult validate(const ControllerParams& p) noexcept {
   }
   if (!all_positive(p.stabilization.k1)) return bad(Status::kBadGain, "stabilization.k1");
   if (!all_positive(p.stabilization.k2)) return bad(Status::kBadGain, "stabilization.k2");
+  if (p.law != StabilizationLaw::kVectorModel && p.law != StabilizationLaw::kLyapunov) {
+    return bad(Status::kBadMode, "law");
+  }
   if (!all_positive(p.tracking.k1)) return bad(Status::kBadGain, "tracking.k1");
   if (!all_positive(p.tracking.k2)) return bad(Status::kBadGain, "tracking.k2");
   if (!all_positive(p.torque_limit_B_Nm)) return bad(Status::kBadLimit, "torque_limit_B_Nm");
@@ -277,7 +289,7 @@ Vec3 Controller::safe_torque(const Sanitized& s) const noexcept {
   return -p_.safe_rate_gain_per_s * (p_.J_B * s.omega_BI_B);
 }
 
-Vec3 Controller::stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept {
+Vec3 Controller::stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept {
   // Theorem 1 has a second, unstable equilibrium at q_B = −e_B, where u = 0 for equal gains.
   // Within the antipodal cone a body-fixed goal perpendicular to e_B is used until q_B has
   // left twice the cone (hysteresis); the goal is taken along q̇_B when the vector moves.
@@ -298,7 +310,11 @@ Vec3 Controller::stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status&
       ++counters_.antipodal_escapes;
     }
   }
-  return stabilization_mu(vs.q_B, vs.q_B_dot, target, p_.stabilization);
+  return target;
+}
+
+Vec3 Controller::stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept {
+  return stabilization_mu(vs.q_B, vs.q_B_dot, stabilize_goal(vs, goal_B, st), p_.stabilization);
 }
 
 Status Controller::start_plan(double t_s, const VectorState& vs) noexcept {
@@ -415,6 +431,11 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
         st = start_plan(s.t_s, vs);
       }
       Vec3 mu = Vec3::Zero();
+      // The traditional peer (StabilizationLaw::kLyapunov) replaces Theorem 1 only; the
+      // manoeuvre itself is always Theorem 2.
+      const bool lyapunov = p_.law == StabilizationLaw::kLyapunov;
+      bool use_lyapunov = false;
+      Vec3 lyapunov_goal_B = p_.e_B;
       if (active_ == Mode::kReorient) {
         goal_B = hold_goal_B_;
         out.time_to_go_s = plan_.valid() && s.t_s < plan_.t1_s() ? plan_.t1_s() - s.t_s : 0.0;
@@ -423,14 +444,26 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
           mu = tracking_mu(vs.q_B, vs.q_B_dot, pp.qhat_B, pp.qhat_B_dot, pp.uhat_B, p_.tracking);
           out.plan_active = true;
           out.qhat_B = pp.qhat_B;
+        } else if (lyapunov) {
+          lyapunov_goal_B = stabilize_goal(vs, hold_goal_B_, st);
+          use_lyapunov = true;
         } else {
           mu = stabilize_mu(vs, hold_goal_B_, st);
         }
+      } else if (lyapunov) {
+        lyapunov_goal_B = stabilize_goal(vs, p_.e_B, st);
+        use_lyapunov = true;
       } else {
         mu = stabilize_mu(vs, p_.e_B, st);
       }
-      const Vec3 spin = spin_damping_acceleration(vs.q_B, vs.omega_BR_B, p_.spin_damping_per_s);
-      torque = torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
+      if (use_lyapunov) {
+        // mu_B and u_B are not part of this law: reported as zero.
+        torque = lyapunov_pointing_torque(p_.J_B, s.omega_BI_B, vs, lyapunov_goal_B,
+                                          p_.stabilization, p_.spin_damping_per_s);
+      } else {
+        const Vec3 spin = spin_damping_acceleration(vs.q_B, vs.omega_BR_B, p_.spin_damping_per_s);
+        torque = torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
+      }
       have_hold_torque_ = all_finite(torque);
       hold_torque_B_Nm_ = have_hold_torque_ ? torque : Vec3::Zero();
       out.mu_B = mu;

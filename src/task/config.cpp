@@ -36,6 +36,7 @@ constexpr KeySpec kSchema[] = {
     {"vehicle", "pointing_axis_B", true},
     {"stabilization", "k1", true},
     {"stabilization", "k2", true},
+    {"stabilization", "law", false},
     {"tracking", "k1", true},
     {"tracking", "k2", true},
     {"limits", "torque_Nm", true},
@@ -358,6 +359,7 @@ constexpr FieldMap kFieldMap[] = {
     {"e_B", "vehicle", "pointing_axis_B"},
     {"stabilization.k1", "stabilization", "k1"},
     {"stabilization.k2", "stabilization", "k2"},
+    {"law", "stabilization", "law"},
     {"tracking.k1", "tracking", "k1"},
     {"tracking.k2", "tracking", "k2"},
     {"torque_limit_B_Nm", "limits", "torque_Nm"},
@@ -418,6 +420,13 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
   r.unit_vec3("vehicle", "pointing_axis_B", p.e_B);
   r.positive_vec3("stabilization", "k1", p.stabilization.k1);
   r.positive_vec3("stabilization", "k2", p.stabilization.k2);
+  static constexpr const char* kLaws[] = {"vector_model", "lyapunov"};
+  static constexpr StabilizationLaw kLawValues[] = {StabilizationLaw::kVectorModel,
+                                                    StabilizationLaw::kLyapunov};
+  const int law = r.choice("stabilization", "law", kLaws, 2);
+  if (law >= 0) {
+    p.law = kLawValues[law];
+  }
   r.positive_vec3("tracking", "k1", p.tracking.k1);
   r.positive_vec3("tracking", "k2", p.tracking.k2);
   r.positive_vec3("limits", "torque_Nm", p.torque_limit_B_Nm);
@@ -523,7 +532,9 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
       case Status::kBadGain: why = "gains must be finite and > 0; "; break;
       case Status::kBadLimit: why = "outside its allowed range; "; break;
       case Status::kNotUnit: why = "must be a unit vector; "; break;
-      case Status::kBadMode: why = "REORIENT is entered by command only; "; break;
+      case Status::kBadMode:
+        why = std::strcmp(v.field, "law") == 0 ? "unknown law; " : "REORIENT is entered by command only; ";
+        break;
       default: break;
     }
     const std::string reason = std::string(why) + "rejected by the controller (" +

@@ -32,3 +32,20 @@ endif()
 # --- task: configuration and sample gate ---
 acs_add_gtest(test_task SOURCES test_task.cpp LIBS acs::task_config acs_task_gate)
 target_compile_definitions(test_task PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# --- the traditional peer of Theorem 1 (issue 6): the Lyapunov pointing law ---
+if(ACS_SANITIZE)
+  acs_add_gtest(test_core_lyapunov SOURCES test_core_lyapunov.cpp LIBS acs::core)
+  target_compile_definitions(test_core_lyapunov PRIVATE ACS_NO_ALLOC_COUNT=1)
+else()
+  acs_add_gtest(test_core_lyapunov
+    SOURCES test_core_lyapunov.cpp ../support/alloc_counter.cpp ../support/malloc_interposer.cpp
+    LIBS acs::core)
+endif()
+if(ACS_BUILD_SIM)
+  # Its configuration key and Example 1 / realistic in-process (acs_test_examples is defined
+  # in tests/scenario).
+  acs_add_gtest(test_lyapunov_peer SOURCES test_lyapunov_peer.cpp
+    LIBS acs_test_examples acs::sim_scenario acs::task_config LABELS scenario)
+  target_compile_definitions(test_lyapunov_peer PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
