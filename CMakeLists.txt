@@ -35,6 +35,19 @@ if(ACS_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
+# libFuzzer harnesses (tests/fuzz; clang only, configured by tests/fuzz/run.sh in build-fuzz/).
+# Every target gets coverage instrumentation with ASan+UBSan (no recovery); the harnesses
+# link libFuzzer's main.
+option(ACS_BUILD_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only)" OFF)
+if(ACS_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ACS_BUILD_FUZZ needs clang (CXX=clang++-14; see tests/fuzz/run.sh)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # DDS is for hosted targets (the task, the simulator bridge); a bare-metal build leaves it out.
@@ -54,6 +67,10 @@ endif()
 if(ACS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ACS_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 if(ACS_BUILD_TARGET_TESTS AND NOT ACS_HOSTED)
   enable_testing()

@@ -29,8 +29,13 @@ struct BoundaryConditions {
   Vec3 q_B_dot_t1 = Vec3::Zero();    // 1/s, perpendicular to q_B_t1
 };
 
+// The smallest ‖x(t)‖ any plan is accepted with, whatever PlannerLimits::delta_min says:
+// below it q̂ = x/‖x‖ is numerically undefined.
+inline constexpr double kMinPlanDelta = 1e-6;
+
 struct PlannerLimits {
-  double delta_min = 0.2;            // smallest accepted ‖x(t)‖ (x starts and ends at norm 1)
+  double delta_min = 0.2;            // smallest accepted ‖x(t)‖ (x starts and ends at norm 1;
+                                     // at least kMinPlanDelta is applied)
   double min_duration_s = 1.0;
   double max_duration_s = 86400.0;
   double unit_tol = 1e-6;            // | ‖q‖ − 1 | accepted (renormalized)

@@ -149,10 +149,14 @@ Status ReorientationPlan::build(const BoundaryConditions& bc_in,
   }
   bc_ = bc;
 
+  // q̂ = x/‖x‖ is undefined near the origin (unit_vector_motion refuses ‖x‖ < 1e-12): a
+  // smaller delta_min is raised to kMinPlanDelta, so that an accepted plan can be evaluated
+  // everywhere (a NaN limit stays NaN: every plan is refused, as before).
+  const double delta_limit = lim.delta_min < kMinPlanDelta ? kMinPlanDelta : lim.delta_min;
   seg_[0] = CubicSegment::fit(bc.t0_s, T, bc.q_B_t0, bc.q_B_dot_t0, bc.q_B_t1, bc.q_B_dot_t1);
   n_segments_ = 1;
   measure_delta();
-  if (delta_min_ >= lim.delta_min) {
+  if (delta_min_ >= delta_limit) {
     return Status::kOk;
   }
   if (!lim.allow_via_point) {
@@ -187,7 +191,7 @@ Status ReorientationPlan::build(const BoundaryConditions& bc_in,
   seg_[1] = CubicSegment::fit(t_via, 0.5 * T, q_via, q_via_dot, q1, bc.q_B_dot_t1);
   n_segments_ = 2;
   measure_delta();
-  if (delta_min_ >= lim.delta_min) {
+  if (delta_min_ >= delta_limit) {
     return Status::kPlanRepaired;
   }
   n_segments_ = 0;

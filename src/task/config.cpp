@@ -3,6 +3,7 @@
 #define TOML_EXCEPTIONS 0
 #define TOML_ENABLE_FORMATTERS 0
 #include "config.hpp"
+#include "toml_guard.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -549,6 +550,15 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
 bool parse_impl(std::string_view text, const char* source_name, TaskConfig& out,
                 ConfigError& err) {
   err = ConfigError{};
+  TomlGuardError bad;
+  if (!toml_text_is_safe(text, bad)) {  // toml++ 3.3.0 would reach undefined behaviour
+    err.line = bad.line;
+    err.column = bad.column;
+    std::snprintf(err.message, ConfigError::kCapacity,
+                  "%s:%u:%u: syntax: non-ASCII character outside a string or comment",
+                  source_name, err.line, err.column);
+    return false;
+  }
   toml::parse_result result = toml::parse(text, std::string_view(source_name));
   if (!result) {
     const toml::parse_error& e = result.error();

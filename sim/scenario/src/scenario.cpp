@@ -25,6 +25,7 @@
 
 #include "acs/controller.hpp"
 #include "acs_sim/inprocess_port.hpp"
+#include "task/toml_guard.hpp"
 
 namespace acs::sim {
 
@@ -945,6 +946,12 @@ void read_all(const toml::table& root, const std::string& source, const std::str
 
 bool parse_scenario(std::string_view text, const std::string& source_name,
                     const std::string& base_dir, ScenarioSpec& out, std::string& error) {
+  acs::task::TomlGuardError bad;
+  if (!acs::task::toml_text_is_safe(text, bad)) {  // toml++ 3.3.0 would reach undefined behaviour
+    error = source_name + ":" + std::to_string(bad.line) + ":" + std::to_string(bad.column) +
+            ": syntax: non-ASCII character outside a string or comment";
+    return false;
+  }
   toml::parse_result result = toml::parse(text, std::string_view(source_name));
   if (!result) {
     const toml::parse_error& e = result.error();

@@ -1,0 +1,139 @@
+// A guard in front of toml++ 3.3.0 (Debian 12's libtomlplusplus-dev), shared by the task's
+// configuration loader and the simulator's scenario loader.
+//
+// toml++ 3.3.0 reaches TOML_UNREACHABLE (__builtin_unreachable: undefined behaviour) in
+// impl::is_non_ascii_horizontal_whitespace() for most non-ASCII code points (U+00A1–U+0499,
+// U+2F0E–U+3307, U+FB86–U+FEFE, except the whitespace ones), which the parser calls on a
+// character where whitespace may stand: outside strings and comments (`rate_hz = 10°`), and
+// after a line-ending backslash in a multi-line basic string (upstream marzer/tomlplusplus
+// issues 190 and 295, fixed after 3.3.0). Found by tests/fuzz/fuzz_scenario_loader.
+//
+// TOML allows non-ASCII text only in strings and comments, so refusing every non-ASCII byte
+// outside them (and right after a line-ending backslash) changes only the message of a
+// document toml++ would refuse anyway. No allocation, no exceptions.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace acs::task {
+
+struct TomlGuardError {
+  std::uint32_t line = 0;    // 1-based
+  std::uint32_t column = 0;  // 1-based, in code points (as toml++ counts)
+};
+
+// True if toml++ can parse `text` without reaching its unreachable branch; otherwise false
+// and the position of the first offending character.
+inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noexcept {
+  enum class State : std::uint8_t { kNormal, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral };
+  State st = State::kNormal;
+  bool after_line_backslash = false;  // in kMlBasic: after '\' and only whitespace since
+  std::uint32_t line = 1;
+  std::uint32_t column = 0;
+  const std::size_t n = text.size();
+  auto run_of = [&](std::size_t i, char q) {
+    std::size_t k = 0;
+    while (i + k < n && text[i + k] == q) ++k;
+    return k;
+  };
+  std::size_t start = 0;
+  if (n >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") {
+    start = 3;  // a UTF-8 byte order mark, which toml++ skips
+  }
+  for (std::size_t i = start; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c & 0xC0) != 0x80) {
+      ++column;  // a code point starts here (continuation bytes are not counted)
+    }
+    if (c == '\n') {
+      // Reported positions are those of the offending character, on this or a later line.
+      ++line;
+      column = 0;
+      if (st == State::kComment || st == State::kBasic || st == State::kLiteral) {
+        st = State::kNormal;  // toml++ ends (or refuses) these at the line break
+      }
+      continue;
+    }
+    const bool non_ascii = c >= 0x80;
+    switch (st) {
+      case State::kNormal:
+        if (non_ascii) {
+          where = TomlGuardError{line, column > 0 ? column : 1};  // 0: a stray UTF-8 continuation byte
+          return false;
+        }
+        if (c == '#') {
+          st = State::kComment;
+        } else if (c == '"' || c == '\'') {
+          const bool multi = run_of(i, static_cast<char>(c)) >= 3;
+          st = c == '"' ? (multi ? State::kMlBasic : State::kBasic)
+                        : (multi ? State::kMlLiteral : State::kLiteral);
+          if (multi) {
+            i += 2;
+            column += 2;
+          }
+        }
+        break;
+      case State::kComment:
+        break;
+      case State::kBasic:
+        if (c == '\\' && i + 1 < n && static_cast<unsigned char>(text[i + 1]) < 0x80 &&
+            text[i + 1] != '\n') {
+          ++i;  // an escaped character (\" does not end the string)
+          ++column;
+        } else if (c == '"') {
+          st = State::kNormal;
+        }
+        break;
+      case State::kLiteral:
+        if (c == '\'') {
+          st = State::kNormal;
+        }
+        break;
+      case State::kMlBasic:
+        if (after_line_backslash) {
+          if (c == ' ' || c == '\t' || c == '\r') {
+            break;
+          }
+          if (non_ascii) {
+            where = TomlGuardError{line, column > 0 ? column : 1};  // 0: a stray UTF-8 continuation byte
+            return false;
+          }
+          after_line_backslash = false;
+        }
+        if (c == '\\') {
+          const unsigned char next = i + 1 < n ? static_cast<unsigned char>(text[i + 1]) : 0;
+          if (next == ' ' || next == '\t' || next == '\r' || next == '\n' || next >= 0x80) {
+            after_line_backslash = true;  // toml++ checks the next character for whitespace
+          } else if (next != 0) {
+            ++i;  // an escaped character
+            ++column;
+          }
+        } else if (c == '"') {
+          const std::size_t k = run_of(i, '"');
+          if (k >= 3) {
+            // The closing delimiter, with up to two quotes of content before it.
+            const std::size_t take = k > 5 ? 5 : k;
+            i += take - 1;
+            column += static_cast<std::uint32_t>(take - 1);
+            st = State::kNormal;
+          }
+        }
+        break;
+      case State::kMlLiteral:
+        if (c == '\'') {
+          const std::size_t k = run_of(i, '\'');
+          if (k >= 3) {
+            const std::size_t take = k > 5 ? 5 : k;
+            i += take - 1;
+            column += static_cast<std::uint32_t>(take - 1);
+            st = State::kNormal;
+          }
+        }
+        break;
+    }
+  }
+  return true;
+}
+
+}  // namespace acs::task
