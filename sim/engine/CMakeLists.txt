@@ -4,7 +4,8 @@ add_library(acs_sim_engine STATIC
   src/sensors.cpp
   src/actuator.cpp
   src/simulation.cpp
-  src/inprocess_port.cpp)
+  src/inprocess_port.cpp
+  src/fault_injector.cpp)
 add_library(acs::sim_engine ALIAS acs_sim_engine)
 target_include_directories(acs_sim_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -53,6 +53,9 @@ class ControllerPort {
   virtual void exchange(const SensorSample& sample, TorqueReply& reply) = 0;
   // Sends an operator command; returns false if the controller refused it.
   virtual bool command(const TimedCommand& cmd) = 0;
+  // Sends a sample without waiting for an answer (fault injection: duplicates and late
+  // samples). A port without a bus cannot do this and returns false.
+  virtual bool send_unanswered(const SensorSample& /*sample*/) { return false; }
 };
 
 }  // namespace acs::sim
