@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
   double time_scale = 1.0;
   double reply_timeout_s = 2.0;
   double connect_timeout_s = 30.0;
+  std::string security_dir;
 
   app.add_option("--scenario", scenario_path, "Scenario file (TOML), e.g. config/scenarios/example1.toml")
       ->required()
@@ -155,6 +156,12 @@ int main(int argc, char** argv) {
       ->type_name("S")
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
+  app.add_option("--security", security_dir,
+                 "DDS modes: the DDS Security profile from this PKI folder (config/security/"
+                 "make-pki.sh): the plant participant is DIR/actuator and applies TorqueCommands "
+                 "only from the participant of DIR/controller/cert.pem; ModeCommands go out from "
+                 "a participant DIR/operator in a child process (README \"DDS Security\")")
+      ->type_name("DIR");
   app.add_option("--psi-scale", psi_scale, "Y axis of psi.png: both (linear and log panels), linear, log")
       ->type_name("SCALE")
       ->check(CLI::IsMember({"both", "linear", "log"}))
@@ -227,6 +234,10 @@ int main(int argc, char** argv) {
     pc.connect_timeout_s = connect_timeout_s;
     pc.time_scale = time_scale;
     pc.control_period_s = spec.sim.control_period_s;
+    if (!security_dir.empty() && !acs::sim::DdsPort::prepare_security(security_dir, pc, &error)) {
+      std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
+      return kExitBadInput;
+    }
     if (!quiet) {
       std::fprintf(stderr, "acs_sim: waiting for acs_task on DDS domain %u ...\n", pc.domain_id);
     }
@@ -238,8 +249,18 @@ int main(int argc, char** argv) {
     info.dds.present = true;
     info.dds.lockstep = pc.lockstep;
     info.dds.domain_id = pc.domain_id;
+    info.dds.secure = pc.secure;
+    if (pc.secure) {
+      char prefix[13];
+      acs::task::format_prefix(pc.plant_security.pin_prefix, prefix);
+      info.dds.pinned_controller_prefix = prefix;
+    }
   }
 #endif
+  if (!security_dir.empty() && !use_dds) {
+    std::fprintf(stderr, "acs_sim: --security needs --controller dds-lockstep or dds-realtime\n");
+    return kExitBadInput;
+  }
   auto sim = std::make_unique<acs::sim::Simulation>();
   if (!sim->configure(spec.sim, *port, &error)) {
     std::fprintf(stderr, "acs_sim: %s: %s\n", scenario_path.c_str(), error.c_str());
@@ -313,7 +334,10 @@ int main(int argc, char** argv) {
       d.task_commands_rejected = h.commands_rejected;
       d.task_link_losses = h.link_losses;
       d.task_safe_entries = h.safe_entries;
+      d.task_commands_refused_sender = h.commands_refused_sender;
     }
+    d.torques_refused_sender = st.torques_refused;
+    d.torque_writers_refused = st.torque_writers_refused;
   }
 #endif
   info.rows = csv.rows();
@@ -406,6 +430,14 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(d.task_samples_out_of_order),
                     static_cast<unsigned long long>(d.task_samples_missing),
                     static_cast<unsigned long long>(d.task_link_losses));
+      }
+      if (d.secure) {
+        std::printf("  security      DDS Security profile; refused: %llu TorqueCommands from %u "
+                    "writers not the controller (%s...), task: %llu ModeCommands not from the "
+                    "operator\n",
+                    static_cast<unsigned long long>(d.torques_refused_sender),
+                    d.torque_writers_refused, d.pinned_controller_prefix.c_str(),
+                    static_cast<unsigned long long>(d.task_commands_refused_sender));
       }
     }
     std::printf("  outputs       %s/ (telemetry.csv, summary.json%s)\n", out_dir.c_str(),

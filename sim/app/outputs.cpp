@@ -198,6 +198,16 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
     } else {
       dds["task"] = nullptr;
     }
+    if (d.secure) {
+      dds["security"] = {
+          {"profile", "secure"},
+          {"pinned_controller_prefix", d.pinned_controller_prefix},
+          {"torques_refused_sender", d.torques_refused_sender},
+          {"torque_writers_refused", d.torque_writers_refused},
+          {"task_commands_refused_sender",
+           d.have_health ? json(d.task_commands_refused_sender) : json(nullptr)},
+      };
+    }
     j["dds"] = dds;
   }
   j["warnings"] = spec.warnings;

@@ -63,6 +63,12 @@ struct DdsInfo {
   std::uint64_t task_commands_rejected = 0;
   std::uint64_t task_link_losses = 0;
   std::uint64_t task_safe_entries = 0;
+  // DDS Security profile (acs_sim --security): what the writer pins refused.
+  bool secure = false;
+  std::string pinned_controller_prefix;          // GUID prefix bytes 0..5, hex
+  std::uint64_t torques_refused_sender = 0;      // TorqueCommands not from the controller
+  std::uint32_t torque_writers_refused = 0;      // such writers
+  std::uint64_t task_commands_refused_sender = 0;  // ModeCommands not from the operator (task)
 };
 
 struct RunInfo {

@@ -11,8 +11,17 @@ target_include_directories(acs_task_gate PUBLIC ${PROJECT_SOURCE_DIR}/src)
 if(ACS_WITH_DDS)
   find_package(Threads REQUIRED)
   # DDS adapter and executive, shared by the task and the simulator's bridge.
-  add_library(acs_task_dds STATIC dds_io.cpp executive.cpp health_publisher.cpp)
+  add_library(acs_task_dds STATIC dds_io.cpp executive.cpp health_publisher.cpp security.cpp)
   add_library(acs::task_dds ALIAS acs_task_dds)
+  # DDS Security profile (README "DDS Security"): init-time checks of the certificates and
+  # signed documents with libcrypto. Without it the secure profile reports "no support".
+  find_package(OpenSSL COMPONENTS Crypto)
+  if(OPENSSL_FOUND)
+    target_link_libraries(acs_task_dds PUBLIC OpenSSL::Crypto)
+    target_compile_definitions(acs_task_dds PRIVATE ACS_HAVE_OPENSSL=1)
+  else()
+    message(STATUS "OpenSSL (libcrypto) not found: acs_task and acs_sim without the DDS Security profile")
+  endif()
   target_include_directories(acs_task_dds PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(acs_task_dds PUBLIC acs::core acs_task_config acs_task_gate acs::idl
                         CycloneDDS::ddsc Threads::Threads)

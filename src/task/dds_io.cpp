@@ -11,6 +11,40 @@ dds_duration_t seconds_to_duration(double s) noexcept {
   return static_cast<dds_duration_t>(s * 1e9);
 }
 
+// The dds.sec.* participant properties of one identity (the three standard plugins of
+// Cyclone DDS 0.10.2; the bare library names load without paths).
+void set_security_qos(dds_qos_t* qos, const SecurityProfile& p) noexcept {
+  char uri[SecurityProfile::kPathCapacity + 8];
+  auto file = [&uri](const char* path) {
+    std::snprintf(uri, sizeof uri, "file:%s", path);
+    return uri;
+  };
+  dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
+  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
+  dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
+  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
+  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
+  dds_qset_prop(qos, "dds.sec.crypto.library.path", "dds_security_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(p.identity_ca));
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(p.identity_cert));
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file(p.private_key));
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(p.permissions_ca));
+  dds_qset_prop(qos, "dds.sec.access.governance", file(p.governance));
+  dds_qset_prop(qos, "dds.sec.access.permissions", file(p.permissions));
+}
+
+const char* role_name(DdsIo::Role r) noexcept {
+  switch (r) {
+    case DdsIo::Role::kController: return "controller";
+    case DdsIo::Role::kPlant: return "plant";
+    case DdsIo::Role::kOperator: return "operator";
+  }
+  return "?";
+}
+
 }  // namespace
 
 void DdsIo::on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
@@ -18,20 +52,148 @@ void DdsIo::on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t st
   self->alive_.store(status.alive_count);
 }
 
+void DdsIo::on_pinned_matched(dds_entity_t reader, const dds_subscription_matched_status_t status,
+                              void* arg) {
+  auto* self = static_cast<DdsIo*>(arg);
+  if (status.current_count_change > 0 && status.last_publication_handle != 0 &&
+      self->classify(reader, status.last_publication_handle) == kUnknown) {
+    self->pin_pending_.store(true);  // classified later by the taking thread
+  }
+}
+
+// On Cyclone's receive thread, before the sample enters the history: cached verdicts only.
+bool DdsIo::pin_filter(const dds_sample_info_t* info, void* arg) {
+  auto* self = static_cast<DdsIo*>(arg);
+  const dds_instance_handle_t writer = info->publication_handle;
+  for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
+    if (self->pin_handles_[i].load(std::memory_order_acquire) == writer) {
+      const std::uint8_t v = self->pin_verdicts_[i].load(std::memory_order_acquire);
+      if (v == kAllowed) {
+        return true;
+      }
+      if (v == kRefused) {
+        self->refused_samples_.fetch_add(1, std::memory_order_relaxed);
+        return false;
+      }
+    }
+  }
+  self->pin_pending_.store(true);  // not classified yet: refused (fail closed), counted
+  self->refused_samples_.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+void DdsIo::resolve_pins() noexcept {
+  if (!pin_enabled_ || pinned_reader_ <= 0 || !pin_pending_.load(std::memory_order_relaxed) ||
+      !pin_pending_.exchange(false)) {
+    return;
+  }
+  dds_instance_handle_t handles[kMaxPinnedWriters];
+  const dds_return_t n = dds_get_matched_publications(pinned_reader_, handles, kMaxPinnedWriters);
+  for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(kMaxPinnedWriters); ++i) {
+    if (classify(pinned_reader_, handles[i]) == kUnknown) {
+      pin_pending_.store(true);
+    }
+  }
+}
+
+std::uint8_t DdsIo::classify(dds_entity_t reader, dds_instance_handle_t writer) noexcept {
+  std::uint32_t free_slot = kMaxPinnedWriters;
+  for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
+    const dds_instance_handle_t h = pin_handles_[i].load(std::memory_order_acquire);
+    if (h == writer) {
+      const std::uint8_t v = pin_verdicts_[i].load(std::memory_order_acquire);
+      if (v != kUnknown) {
+        return v;
+      }
+    } else if (h == 0 && free_slot == kMaxPinnedWriters) {
+      free_slot = i;
+    }
+  }
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+  if (ep == nullptr) {
+    return kUnknown;  // not (or no longer) matched: refused by the caller, not cached
+  }
+  const bool allowed = std::memcmp(ep->key.v, pin_prefix_, sizeof pin_prefix_) == 0;
+  char got[33];
+  for (int i = 0; i < 16; ++i) {
+    std::snprintf(got + 2 * i, 3, "%02x", ep->key.v[i]);
+  }
+  dds_builtintopic_free_endpoint(ep);
+  const std::uint8_t verdict = allowed ? kAllowed : kRefused;
+  // Cache it (two threads may classify the same writer at once: both reach the same verdict).
+  bool counted = false;
+  for (std::uint32_t i = free_slot; i < kMaxPinnedWriters && !counted; ++i) {
+    dds_instance_handle_t expected = 0;
+    if (pin_handles_[i].compare_exchange_strong(expected, writer, std::memory_order_acq_rel)) {
+      pin_verdicts_[i].store(verdict, std::memory_order_release);
+      counted = true;
+    } else if (expected == writer) {
+      return verdict;  // the other thread cached (and reported) it
+    }
+  }
+  if (allowed) {
+    allowed_writers_.fetch_add(1);
+  } else {
+    refused_writers_.fetch_add(1);
+    char want[13];
+    format_prefix(pin_prefix_, want);
+    std::fprintf(stderr,
+                 "DDS Security: %s: refused writer %s (participant GUID prefix %.12s...): not the "
+                 "pinned %s (%s...); its samples are counted and dropped\n",
+                 pinned_topic_, got, got, pin_label_, want);
+  }
+  return verdict;
+}
+
 bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char* err,
-                 std::size_t err_size) noexcept {
+                 std::size_t err_size, const SecurityProfile* security) noexcept {
   close();
   role_ = role;
+  secure_ = security != nullptr && security->enabled;
+  pin_enabled_ = secure_ && security->pin_enabled && role != Role::kOperator;
+  if (pin_enabled_) {
+    std::memcpy(pin_prefix_, security->pin_prefix, sizeof pin_prefix_);
+    std::snprintf(pin_label_, sizeof pin_label_, "%s", security->pin_label);
+    pinned_topic_ = role == Role::kPlant ? "acs_TorqueCommand" : "acs_ModeCommand";
+  }
   auto fail = [&](const char* what, dds_return_t rc) {
     std::snprintf(err, err_size, "DDS: %s failed: %s", what, dds_strretcode(rc));
     close();
     return false;
   };
-  participant_ = dds_create_participant(domain_id, nullptr, nullptr);
+  dds_qos_t* pqos = nullptr;
+  if (secure_) {
+    pqos = dds_create_qos();
+    set_security_qos(pqos, *security);
+  }
+  participant_ = dds_create_participant(domain_id, pqos, nullptr);
+  if (pqos != nullptr) {
+    dds_delete_qos(pqos);
+  }
   if (participant_ < 0) {
     const dds_return_t rc = participant_;
     participant_ = 0;
-    return fail("create participant (check CYCLONEDDS_URI)", rc);
+    return fail(secure_ ? "create secure participant (Cyclone's reason is on stderr above)"
+                        : "create participant (check CYCLONEDDS_URI)",
+                rc);
+  }
+  if (secure_) {
+    // Security in effect? The GUID prefix of an authenticated participant is derived from its
+    // certificate; a participant without security gets an unrelated one.
+    dds_guid_t g;
+    if (dds_get_guid(participant_, &g) != DDS_RETCODE_OK ||
+        std::memcmp(g.v, security->own_prefix, sizeof security->own_prefix) != 0) {
+      char want[13];
+      char got[13];
+      format_prefix(security->own_prefix, want);
+      format_prefix(g.v, got);
+      std::snprintf(err, err_size,
+                    "DDS Security is not in effect for the %s participant: GUID prefix %s..., "
+                    "expected %s... from %s",
+                    role_name(role), got, want, security->identity_cert);
+      close();
+      return false;
+    }
   }
   // Explicit QoS, the same on both sides of every topic.
   dds_qos_t* qos = dds_create_qos();
@@ -48,39 +210,91 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
   dds_copy_qos(qos_deep, qos);
   dds_qset_history(qos_deep, DDS_HISTORY_KEEP_LAST, 8);
 
-  const dds_entity_t t_sample =
-      dds_create_topic(participant_, &acs_msg_SensorSample_desc, "acs_SensorSample", qos, nullptr);
-  const dds_entity_t t_torque = dds_create_topic(participant_, &acs_msg_TorqueCommand_desc,
-                                                 "acs_TorqueCommand", qos, nullptr);
-  const dds_entity_t t_mode = dds_create_topic(participant_, &acs_msg_ModeCommand_desc,
-                                               "acs_ModeCommand", qos_deep, nullptr);
-  const dds_entity_t t_health = dds_create_topic(participant_, &acs_msg_ControllerHealth_desc,
-                                                 "acs_ControllerHealth", qos_deep, nullptr);
-  if (t_sample < 0 || t_torque < 0 || t_mode < 0 || t_health < 0) {
-    dds_delete_qos(qos);
-    dds_delete_qos(qos_deep);
-    return fail("create topic",
-                t_sample < 0 ? t_sample : (t_torque < 0 ? t_torque : (t_mode < 0 ? t_mode : t_health)));
+  // Only the topics this role uses: on the secure bus a topic needs a permission.
+  const bool use_sample = role != Role::kOperator;
+  const bool use_torque = role != Role::kOperator;
+  const bool use_mode = role != Role::kPlant || !secure_;
+  const bool use_health = true;
+  struct TopicSpec {
+    bool used;
+    const dds_topic_descriptor_t* desc;
+    const char* name;
+    const dds_qos_t* q;
+    dds_entity_t topic;
+  };
+  TopicSpec topics[] = {
+      {use_sample, &acs_msg_SensorSample_desc, "acs_SensorSample", qos, 0},
+      {use_torque, &acs_msg_TorqueCommand_desc, "acs_TorqueCommand", qos, 0},
+      {use_mode, &acs_msg_ModeCommand_desc, "acs_ModeCommand", qos_deep, 0},
+      {use_health, &acs_msg_ControllerHealth_desc, "acs_ControllerHealth", qos_deep, 0},
+  };
+  for (TopicSpec& t : topics) {
+    if (!t.used) {
+      continue;
+    }
+    t.topic = dds_create_topic(participant_, t.desc, t.name, t.q, nullptr);
+    if (t.topic > 0 && pin_enabled_ && std::strcmp(t.name, pinned_topic_) == 0) {
+      // The pin, before the reader exists (the filter applies to this topic entity's readers).
+      dds_topic_filter filter{};
+      filter.mode = DDS_TOPIC_FILTER_SAMPLEINFO_ARG;
+      filter.f.sampleinfo_arg = &DdsIo::pin_filter;
+      filter.arg = this;
+      const dds_return_t frc = dds_set_topic_filter_extended(t.topic, &filter);
+      if (frc < 0) {
+        dds_delete_qos(qos);
+        dds_delete_qos(qos_deep);
+        return fail("set the writer pin (topic filter)", frc);
+      }
+    }
+    if (t.topic < 0) {
+      dds_delete_qos(qos);
+      dds_delete_qos(qos_deep);
+      char what[128];
+      std::snprintf(what, sizeof what, "create topic %s (%s participant)", t.name, role_name(role));
+      return fail(what, t.topic);
+    }
   }
-  // The listener is given at creation: Cyclone 0.10.2 does not fire pending events on a
+  const dds_entity_t t_sample = topics[0].topic;
+  const dds_entity_t t_torque = topics[1].topic;
+  const dds_entity_t t_mode = topics[2].topic;
+  const dds_entity_t t_health = topics[3].topic;
+  // Listeners are given at creation: Cyclone 0.10.2 does not fire pending events on a
   // later dds_set_listener.
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_liveliness_changed(listener, &DdsIo::on_liveliness);
+  dds_listener_t* pinned_listener = dds_create_listener(this);
+  if (pin_enabled_) {
+    dds_lset_subscription_matched(pinned_listener, &DdsIo::on_pinned_matched);
+  }
   dds_entity_t primary = 0;
   if (role == Role::kController) {
     sample_reader_ = dds_create_reader(participant_, t_sample, qos, listener);
-    mode_reader_ = dds_create_reader(participant_, t_mode, qos_deep, nullptr);
+    mode_reader_ = dds_create_reader(participant_, t_mode, qos_deep,
+                                     pin_enabled_ ? pinned_listener : nullptr);
     torque_writer_ = dds_create_writer(participant_, t_torque, qos, nullptr);
     health_writer_ = dds_create_writer(participant_, t_health, qos_deep, nullptr);
     primary = sample_reader_;
-  } else {
-    torque_reader_ = dds_create_reader(participant_, t_torque, qos, listener);
+    pinned_reader_ = pin_enabled_ ? mode_reader_ : 0;
+  } else if (role == Role::kPlant) {
+    if (pin_enabled_) {
+      dds_lset_liveliness_changed(pinned_listener, &DdsIo::on_liveliness);
+    }
+    torque_reader_ = dds_create_reader(participant_, t_torque, qos,
+                                       pin_enabled_ ? pinned_listener : listener);
     health_reader_ = dds_create_reader(participant_, t_health, qos_deep, nullptr);
     sample_writer_ = dds_create_writer(participant_, t_sample, qos, nullptr);
-    mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
+    if (use_mode) {
+      mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
+    }
     primary = torque_reader_;
+    pinned_reader_ = pin_enabled_ ? torque_reader_ : 0;
+  } else {
+    health_reader_ = dds_create_reader(participant_, t_health, qos_deep, nullptr);
+    mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
+    primary = health_reader_;
   }
   dds_delete_listener(listener);
+  dds_delete_listener(pinned_listener);
   dds_delete_qos(qos);
   dds_delete_qos(qos_deep);
   const dds_entity_t ents[] = {sample_reader_, mode_reader_, torque_writer_, health_writer_,
@@ -119,7 +333,14 @@ void DdsIo::close() noexcept {
   sample_reader_ = sample_writer_ = torque_reader_ = torque_writer_ = 0;
   mode_reader_ = mode_writer_ = health_reader_ = health_writer_ = 0;
   waitset_ = primary_condition_ = command_condition_ = 0;
+  pinned_reader_ = 0;
+  pin_pending_.store(false);
   alive_.store(0);
+  allowed_writers_.store(0);
+  for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
+    pin_handles_[i].store(0);
+    pin_verdicts_[i].store(kUnknown);
+  }
 }
 
 template <typename T>
@@ -137,16 +358,21 @@ int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max) noexcept {
   if (n < 0) {
     return -1;
   }
+  if (reader == pinned_reader_) {
+    resolve_pins();  // only when a writer is waiting for its verdict
+  }
   // Compact: keep only valid data (a dispose or unregister carries none), oldest first.
+  // (Samples of the pinned input have passed the pin's filter on their way in.)
   int valid = 0;
   for (int i = 0; i < n; ++i) {
-    if (infos_[i].valid_data) {
-      if (valid != i) {
-        std::memcpy(&out[valid], &out[i], sizeof(T));
-      }
-      last_source_ns_ = infos_[i].source_timestamp;
-      ++valid;
+    if (!infos_[i].valid_data) {
+      continue;
     }
+    if (valid != i) {
+      std::memcpy(&out[valid], &out[i], sizeof(T));
+    }
+    last_source_ns_ = infos_[i].source_timestamp;
+    ++valid;
   }
   return valid;
 }
@@ -185,7 +411,9 @@ bool DdsIo::wait_for_data(std::int64_t timeout_ns) noexcept {
 }
 
 std::uint32_t DdsIo::output_matched() const noexcept {
-  const dds_entity_t w = role_ == Role::kController ? torque_writer_ : sample_writer_;
+  const dds_entity_t w = role_ == Role::kController ? torque_writer_
+                         : role_ == Role::kPlant    ? sample_writer_
+                                                    : mode_writer_;
   dds_publication_matched_status_t st;
   if (w <= 0 || dds_get_publication_matched_status(w, &st) != DDS_RETCODE_OK) {
     return 0;
@@ -193,12 +421,10 @@ std::uint32_t DdsIo::output_matched() const noexcept {
   return st.current_count;
 }
 
-}  // namespace acs::task
-
-namespace acs::task {
-
 std::uint32_t DdsIo::input_matched() const noexcept {
-  const dds_entity_t r = role_ == Role::kController ? sample_reader_ : torque_reader_;
+  const dds_entity_t r = role_ == Role::kController ? sample_reader_
+                         : role_ == Role::kPlant    ? torque_reader_
+                                                    : health_reader_;
   dds_subscription_matched_status_t st;
   if (r <= 0 || dds_get_subscription_matched_status(r, &st) != DDS_RETCODE_OK) {
     return 0;

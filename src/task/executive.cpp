@@ -224,6 +224,7 @@ void Executive::publish_health() noexcept {
   h.link_ok = health_.link_ok;
   h.psi_rad = out_.psi_rad;
   h.time_to_go_s = out_.time_to_go_s;
+  h.commands_refused_sender = io_->refused_samples();  // secure profile: not the operator
   health_pub_.submit(h);
   last_health_ns_ = now_ns();
   cycles_at_last_health_ = health_.cycles;

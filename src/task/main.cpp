@@ -1,5 +1,5 @@
 // acs_task: the attitude-controller task.
-//   acs_task --config FILE [--domain N] [--lockstep] [--check-config]
+//   acs_task --config FILE [--domain N] [--lockstep] [--check-config] [--security DIR]
 // Exit codes: 0 clean stop, 1 runtime failure (bus), 2 bad command line or configuration.
 #include <sched.h>
 #include <sys/mman.h>
@@ -13,6 +13,7 @@
 #include "task/config.hpp"
 #include "task/dds_io.hpp"
 #include "task/executive.hpp"
+#include "task/security.hpp"
 
 namespace {
 
@@ -28,6 +29,9 @@ void usage(std::FILE* f) {
                "  --lockstep       step on each new sample with the sample's time (the\n"
                "                   simulator owns time) instead of the fixed-rate clock\n"
                "  --check-config   validate the configuration and exit (0 valid, 2 not)\n"
+               "  --security DIR   DDS Security profile: identity DIR/controller, CAs and\n"
+               "                   governance in DIR, ModeCommands accepted only from the\n"
+               "                   participant of DIR/operator/cert.pem (README \"DDS Security\")\n"
                "  --alloc-probe-warmup N  (tests) count heap allocations on the control\n"
                "                   thread after N cycles; needs a probe build\n"
                "Environment: CYCLONEDDS_URI selects the DDS configuration.\n");
@@ -51,6 +55,7 @@ bool parse_uint(const char* s, unsigned long max, unsigned long& out) {
 
 int main(int argc, char** argv) {
   const char* config_path = nullptr;
+  const char* security_dir = nullptr;
   bool lockstep = false;
   bool check_only = false;
   bool have_domain = false;
@@ -72,6 +77,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "acs_task: --alloc-probe-warmup: expected a count, got '%s'\n", argv[i]);
         return 2;
       }
+    } else if (std::strcmp(a, "--security") == 0 && has_value) {
+      security_dir = argv[++i];
     } else if (std::strcmp(a, "--lockstep") == 0) {
       lockstep = true;
     } else if (std::strcmp(a, "--check-config") == 0) {
@@ -101,6 +108,34 @@ int main(int argc, char** argv) {
   if (have_domain) {
     cfg.dds.domain_id = static_cast<std::uint32_t>(domain);
   }
+  // The secure profile: every file checked before DDS sees it (init time; OpenSSL allocates).
+  static acs::task::SecurityProfile security;
+  if (security_dir != nullptr) {
+    char sec_err[1024];
+    char op_cert[acs::task::SecurityProfile::kPathCapacity];
+    std::snprintf(op_cert, sizeof op_cert, "%s/operator/cert.pem", security_dir);
+    acs::task::SecurityStatus st =
+        acs::task::make_security_profile(security_dir, "controller", security, sec_err, sizeof sec_err);
+    if (st == acs::task::SecurityStatus::kOk) {
+      st = acs::task::check_security_profile(security, sec_err, sizeof sec_err);
+    }
+    if (st == acs::task::SecurityStatus::kOk) {
+      st = acs::task::pin_writer_certificate(security, op_cert, "operator", sec_err, sizeof sec_err);
+    }
+    if (st != acs::task::SecurityStatus::kOk) {
+      std::fprintf(stderr, "acs_task: secure profile (--security %s): %s [%s]\n", security_dir,
+                   sec_err, acs::task::to_string(st));
+      return 2;
+    }
+    char own[13];
+    char pin[13];
+    acs::task::format_prefix(security.own_prefix, own);
+    acs::task::format_prefix(security.pin_prefix, pin);
+    std::fprintf(stderr,
+                 "acs_task: secure profile: identity %s (GUID prefix %s...), ModeCommand only from "
+                 "the operator (%s...)\n",
+                 security.identity_cert, own, pin);
+  }
   if (check_only) {
     std::printf("acs_task: %s: configuration valid (rate %g Hz, guidance %s, mode %s)\n",
                 config_path, cfg.executive.rate_hz, acs::to_string(cfg.controller.guidance.kind),
@@ -115,9 +150,9 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   static acs::task::DdsIo io;
-  char dds_err[256];
+  char dds_err[512];
   if (!io.open(acs::task::DdsIo::Role::kController, cfg.dds.domain_id, cfg.dds, dds_err,
-               sizeof dds_err)) {
+               sizeof dds_err, security_dir != nullptr ? &security : nullptr)) {
     std::fprintf(stderr, "acs_task: %s\n", dds_err);
     return 1;
   }
@@ -150,10 +185,16 @@ int main(int argc, char** argv) {
   exec.publish_zero_torque();
   exec.shutdown();
   const acs::task::TaskHealth& h = exec.health();
+  char refused[160] = "";
+  if (io.pinned()) {
+    std::snprintf(refused, sizeof refused,
+                  ", commands refused (writer not the operator) %llu from %u writers",
+                  static_cast<unsigned long long>(io.refused_samples()), io.refused_writers());
+  }
   std::fprintf(stderr,
                "acs_task: stopped: cycles %llu, slips %llu, max exec %lld ns, received %llu, "
                "stale %llu, rejected %llu, out of order %llu, missing %llu, commands %llu/%llu, "
-               "link losses %llu, peer restarts %llu\n",
+               "link losses %llu, peer restarts %llu%s\n",
                static_cast<unsigned long long>(h.cycles),
                static_cast<unsigned long long>(h.cycle_slips),
                static_cast<long long>(h.max_exec_ns),
@@ -165,7 +206,7 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(h.commands_accepted),
                static_cast<unsigned long long>(h.commands_rejected),
                static_cast<unsigned long long>(h.link_losses),
-               static_cast<unsigned long long>(h.peer_restarts));
+               static_cast<unsigned long long>(h.peer_restarts), refused);
   io.close();
   return rc;
 }

@@ -1,6 +1,14 @@
 #include "acs_sim/dds_port.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cmath>
 
@@ -63,18 +71,186 @@ void from_msg(const acs_msg_TorqueCommand& m, TorqueReply& r) {
   r.time_to_go_s = m.time_to_go_s;
 }
 
+bool DdsPort::prepare_security(const std::string& dir, DdsPortConfig& cfg, std::string* error) {
+  using acs::task::SecurityStatus;
+  char err[1024];
+  const std::string controller_cert = dir + "/controller/cert.pem";
+  SecurityStatus st = acs::task::make_security_profile(dir.c_str(), "actuator", cfg.plant_security,
+                                                        err, sizeof err);
+  if (st == SecurityStatus::kOk) {
+    st = acs::task::check_security_profile(cfg.plant_security, err, sizeof err);
+  }
+  if (st == SecurityStatus::kOk) {
+    st = acs::task::pin_writer_certificate(cfg.plant_security, controller_cert.c_str(), "controller",
+                                           err, sizeof err);
+  }
+  if (st == SecurityStatus::kOk) {
+    st = acs::task::make_security_profile(dir.c_str(), "operator", cfg.operator_security, err,
+                                          sizeof err);
+  }
+  if (st == SecurityStatus::kOk) {
+    st = acs::task::check_security_profile(cfg.operator_security, err, sizeof err);
+  }
+  if (st != SecurityStatus::kOk) {
+    if (error != nullptr) {
+      *error = std::string("secure profile (--security ") + dir + "): " + err + " [" +
+               acs::task::to_string(st) + "]";
+    }
+    return false;
+  }
+  cfg.secure = true;
+  return true;
+}
+
+DdsPort::~DdsPort() { stop_operator(); }
+
+// The child: one operator participant, ModeCommands from the pipe until it closes.
+bool DdsPort::start_operator(std::string* error) {
+  int cmd[2];
+  int ready[2];
+  if (pipe2(cmd, O_CLOEXEC) != 0 || pipe2(ready, O_CLOEXEC) != 0) {
+    *error = std::string("operator participant: pipe: ") + std::strerror(errno);
+    return false;
+  }
+  std::fflush(nullptr);
+  signal(SIGPIPE, SIG_IGN);  // a dead operator process: write() fails, the command goes unacknowledged
+  const pid_t pid = fork();
+  if (pid < 0) {
+    *error = std::string("operator participant: fork: ") + std::strerror(errno);
+    return false;
+  }
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    ::close(cmd[1]);
+    ::close(ready[0]);
+    acs::task::DdsIo op;
+    char err[512];
+    auto report = [&](const char* text) {
+      const std::size_t len = std::strlen(text);
+      (void)!::write(ready[1], text, len);
+    };
+    if (!op.open(acs::task::DdsIo::Role::kOperator, cfg_.domain_id, cfg_.qos, err, sizeof err,
+                 &cfg_.operator_security)) {
+      report(err);
+      _exit(1);
+    }
+    const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(cfg_.connect_timeout_s * 1e9);
+    while (op.output_matched() == 0 && mono_ns() < deadline) {
+      const timespec pause{0, 10'000'000};
+      nanosleep(&pause, nullptr);
+    }
+    report(op.output_matched() > 0 ? "ok" : "the task's ModeCommand reader did not match the operator");
+    ::close(ready[1]);
+    acs_msg_ModeCommand m{};
+    while (true) {
+      std::size_t got = 0;
+      auto* bytes = reinterpret_cast<char*>(&m);
+      while (got < sizeof m) {
+        const ssize_t r = ::read(cmd[0], bytes + got, sizeof m - got);
+        if (r <= 0) {
+          if (r < 0 && errno == EINTR) {
+            continue;
+          }
+          op.close();
+          _exit(0);  // the simulator closed the pipe (or died)
+        }
+        got += static_cast<std::size_t>(r);
+      }
+      op.write_mode_command(m);
+    }
+  }
+  ::close(cmd[0]);
+  ::close(ready[1]);
+  operator_pid_ = pid;
+  operator_cmd_fd_ = cmd[1];
+  operator_ready_fd_ = ready[0];
+  fcntl(operator_ready_fd_, F_SETFL, O_NONBLOCK);
+  return true;
+}
+
+// Polls the child's report: true once it is up; failed (with its reason) if it gave up.
+bool DdsPort::operator_ready(std::string* error, bool& failed) {
+  failed = false;
+  if (operator_up_) {
+    return true;
+  }
+  char buf[600];
+  const ssize_t r = ::read(operator_ready_fd_, buf, sizeof buf - 1);
+  if (r < 0 && errno == EAGAIN) {
+    return false;
+  }
+  buf[r > 0 ? r : 0] = '\0';
+  if (r > 0 && std::strcmp(buf, "ok") == 0) {
+    operator_up_ = true;
+    return true;
+  }
+  failed = true;
+  if (error != nullptr) {
+    *error = std::string("operator participant (identity ") + cfg_.operator_security.identity_cert +
+             "): " + (r > 0 ? buf : "exited without a word");
+  }
+  return false;
+}
+
+void DdsPort::stop_operator() {
+  if (operator_cmd_fd_ >= 0) {
+    ::close(operator_cmd_fd_);
+    operator_cmd_fd_ = -1;
+  }
+  if (operator_ready_fd_ >= 0) {
+    ::close(operator_ready_fd_);
+    operator_ready_fd_ = -1;
+  }
+  if (operator_pid_ > 0) {
+    int status = 0;
+    for (int i = 0; i < 200; ++i) {  // it exits on EOF; 2 s at most
+      if (waitpid(operator_pid_, &status, WNOHANG) == operator_pid_) {
+        operator_pid_ = -1;
+        break;
+      }
+      const timespec pause{0, 10'000'000};
+      nanosleep(&pause, nullptr);
+    }
+    if (operator_pid_ > 0) {
+      kill(operator_pid_, SIGKILL);
+      waitpid(operator_pid_, &status, 0);
+      operator_pid_ = -1;
+    }
+  }
+  operator_up_ = false;
+}
+
 bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   cfg_ = cfg;
   stats_ = DdsPortStats{};
-  char err[256];
-  if (!io_.open(acs::task::DdsIo::Role::kPlant, cfg.domain_id, cfg.qos, err, sizeof err)) {
+  char err[512];
+  std::string why;
+  if (cfg.secure && !start_operator(&why)) {  // before any DDS entity of this process
+    if (error != nullptr) {
+      *error = why;
+    }
+    return false;
+  }
+  if (!io_.open(acs::task::DdsIo::Role::kPlant, cfg.domain_id, cfg.qos, err, sizeof err,
+                cfg.secure ? &cfg.plant_security : nullptr)) {
     if (error != nullptr) {
       *error = err;
     }
     return false;
   }
   const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(cfg.connect_timeout_s * 1e9);
-  while (io_.output_matched() == 0 || io_.input_matched() == 0) {
+  bool op_failed = false;
+  // Secure: also until the controller's torque writer has passed the pin (its first answer
+  // would otherwise be refused while it is being classified).
+  while (io_.output_matched() == 0 || io_.input_matched() == 0 ||
+         (cfg.secure && (io_.resolve_pins(), io_.allowed_writers() == 0)) ||
+         (cfg.secure && !operator_ready(&why, op_failed))) {
+    if (op_failed) {
+      if (error != nullptr) {
+        *error = why;
+      }
+      return false;
+    }
     if (mono_ns() > deadline) {
       if (error != nullptr) {
         *error = "no acs_task answered on DDS domain " + std::to_string(cfg.domain_id) + " within " +
@@ -89,6 +265,12 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   realtime_start_ns_ = 0;
   realtime_step_ = 0;
   return true;
+}
+
+void DdsPort::take_torques_counted(int& n) {
+  n = io_.take_torques(torques_, acs::task::DdsIo::kMaxTake);
+  stats_.torques_refused = io_.refused_samples();
+  stats_.torque_writers_refused = io_.refused_writers();
 }
 
 void DdsPort::take_health() {
@@ -114,7 +296,8 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     io_.write_sample(msg);
     ++stats_.samples_sent;
     take_health();
-    const int n = io_.take_torques(torques_, acs::task::DdsIo::kMaxTake);
+    int n = 0;
+    take_torques_counted(n);
     if (n > 0) {
       from_msg(torques_[n - 1], reply);
       stats_.replies += static_cast<std::uint64_t>(n);
@@ -126,7 +309,8 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
   ++stats_.samples_sent;
   const std::int64_t deadline = t_sent + static_cast<std::int64_t>(cfg_.reply_timeout_s * 1e9);
   while (true) {
-    const int n = io_.take_torques(torques_, acs::task::DdsIo::kMaxTake);
+    int n = 0;
+    take_torques_counted(n);
     for (int i = 0; i < n; ++i) {
       if (torques_[i].sample_sequence == sample.sequence) {
         from_msg(torques_[i], reply);
@@ -185,7 +369,12 @@ bool DdsPort::command(const TimedCommand& cmd) {
 bool DdsPort::command_raw(acs_msg_ModeCommand m) {
   m.counter = ++command_counter_;
   take_health();  // the baseline for "accepted"
-  io_.write_mode_command(m);
+  if (cfg_.secure) {
+    // To the operator participant's process; the task's health acknowledges it as before.
+    (void)!::write(operator_cmd_fd_, &m, sizeof m);
+  } else {
+    io_.write_mode_command(m);
+  }
   ++stats_.commands_sent;
   bool accepted = false;
   if (!wait_for_ack(m.counter, cfg_.reply_timeout_s, accepted)) {

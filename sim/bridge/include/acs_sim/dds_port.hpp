@@ -7,6 +7,13 @@
 // Operator commands go out as ModeCommand; in lockstep the simulator waits for the task's
 // ControllerHealth to acknowledge the command counter before the next sample, so a command
 // is handled before the sample that follows it, as in-process.
+// Secure profile (prepare_security): the plant participant has the actuator identity and
+// accepts TorqueCommands only from the controller's participant (writer pin, see
+// acs::task::DdsIo); ModeCommands go out from a participant with the operator identity, the
+// only one the task accepts them from. That participant lives in a child process forked in
+// open() before any DDS entity exists (Cyclone 0.10.2's access control holds the permissions
+// of one local participant per domain: a second identity in the same process is refused its
+// topics), fed the commands through a pipe. Refused torques are counted in stats.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +27,9 @@ namespace acs::sim {
 
 struct DdsPortConfig {
   bool lockstep = true;
+  bool secure = false;                    // set by DdsPort::prepare_security
+  acs::task::SecurityProfile plant_security{};     // actuator identity, pinned to the controller
+  acs::task::SecurityProfile operator_security{};  // operator identity (ModeCommand)
   std::uint32_t domain_id = 0;
   acs::task::DdsConfig qos{};
   double reply_timeout_s = 2.0;     // lockstep: wall time to wait for each answer
@@ -38,10 +48,20 @@ struct DdsPortStats {
   std::vector<double> round_trip_s;     // lockstep: sample written → its answer taken
   acs_msg_ControllerHealth last_health{};
   bool have_health = false;
+  // Secure profile: TorqueCommands refused because their writer is not the controller.
+  std::uint64_t torques_refused = 0;
+  std::uint32_t torque_writers_refused = 0;
 };
 
 class DdsPort final : public ControllerPort {
  public:
+  DdsPort() = default;
+  DdsPort(const DdsPort&) = delete;
+  DdsPort& operator=(const DdsPort&) = delete;
+  ~DdsPort() override;
+  // The secure profile from a PKI folder (acs::task::SecurityProfile): checks the actuator
+  // and operator identities and the controller's certificate, fills cfg. false + reason.
+  static bool prepare_security(const std::string& dir, DdsPortConfig& cfg, std::string* error);
   // Opens the endpoints and waits for the task (both directions matched). false + reason.
   bool open(const DdsPortConfig& cfg, std::string* error);
   void exchange(const SensorSample& sample, TorqueReply& reply) override;
@@ -60,7 +80,16 @@ class DdsPort final : public ControllerPort {
   bool wait_for_ack(std::uint64_t counter, double timeout_s, bool& accepted);
 
   DdsPortConfig cfg_{};
+  void take_torques_counted(int& n);
   acs::task::DdsIo io_{};
+  // Secure profile: the operator participant's process (fork before any DDS entity).
+  bool start_operator(std::string* error);
+  bool operator_ready(std::string* error, bool& failed);
+  void stop_operator();
+  int operator_pid_ = -1;
+  int operator_cmd_fd_ = -1;    // ModeCommands to the operator process
+  int operator_ready_fd_ = -1;  // "ok" or its error, once
+  bool operator_up_ = false;
   DdsPortStats stats_{};
   std::uint64_t command_counter_ = 0;
   std::int64_t realtime_start_ns_ = 0;

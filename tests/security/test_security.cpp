@@ -1,0 +1,406 @@
+// The DDS Security profile with real processes: acs_task, acs_sim and a rogue publisher over
+// Cyclone DDS on 127.0.0.1. The test PKI (config/security/make-pki.sh and make-rogues.sh) is
+// made fresh by the ctest fixture security_pki in BUILD/tests/security/pki.
+//
+// Isolation: every test has its own domain id (10..39) on a private port base (1400, domain
+// gain 100: UDP ports 1400..5400), so none of its traffic meets a participant on the default
+// port mapping (7400 and up), whatever domain it uses. Domain ids above 230 cannot be used:
+// Cyclone 0.10.2 maps only 0..232 to ports by default and its access-control parser refuses
+// domain ids above 230 in governance and permissions documents.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../support/process.hpp"
+#include "task/security.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using acs::test::ChildProcess;
+using acs::test::read_file;
+using nlohmann::json;
+
+const std::string kSource = ACS_SOURCE_DIR;
+const std::string kPki = ACS_PKI_DIR;
+const std::string kPorts = "<Discovery><Ports><Base>1400</Base><DomainGain>100</DomainGain></Ports></Discovery>";
+const std::string kPlainUri = "CYCLONEDDS_URI=file://" + kSource + "/config/cyclonedds-loopback.xml," + kPorts;
+const std::string kSecureUri =
+    "CYCLONEDDS_URI=file://" + kSource + "/config/security/cyclonedds-secure-loopback.xml," + kPorts;
+constexpr double kMarker = 0.012345678901;  // the rogue's torque, N m per axis
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(ACS_BINARY_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<std::string> env_for(bool secure) {
+  std::vector<std::string> env = {secure ? kSecureUri : kPlainUri};
+  if (secure) {
+    env.push_back("ACS_SECURITY_DIR=" + kPki);
+  }
+  return env;
+}
+
+int run_to_end(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+               const fs::path& log, double timeout_s) {
+  ChildProcess p;
+  EXPECT_TRUE(p.start(argv, env, log.string()));
+  int code = -1;
+  EXPECT_TRUE(p.wait(timeout_s, code)) << argv[0] << " did not finish";
+  return code;
+}
+
+std::vector<std::string> rogue_identity(const std::string& name, const std::string& id_ca,
+                                        const std::string& perm_ca, const std::string& gov) {
+  return {"--identity-ca", id_ca, "--cert", kPki + "/" + name + "/cert.pem", "--key",
+          kPki + "/" + name + "/key.pem", "--permissions-ca", perm_ca, "--governance", gov,
+          "--permissions", kPki + "/" + name + "/permissions.p7s"};
+}
+std::vector<std::string> real_trust(const std::string& name) {
+  return rogue_identity(name, kPki + "/identity_ca.pem", kPki + "/permissions_ca.pem",
+                        kPki + "/governance.p7s");
+}
+
+// Rows of telemetry.csv whose commanded torque is the rogue's marker.
+int marker_rows(const fs::path& csv) {
+  std::stringstream ss(read_file(csv.string()));
+  std::string line;
+  std::getline(ss, line);
+  int col = -1;
+  {
+    std::stringstream hs(line);
+    std::string cell;
+    for (int i = 0; std::getline(hs, cell, ','); ++i) {
+      if (cell == "torque_cmd_B_x") {
+        col = i;
+      }
+    }
+  }
+  EXPECT_GE(col, 0) << "no torque_cmd_B_x column in " << csv;
+  int rows = 0;
+  int n = 0;
+  while (std::getline(ss, line)) {
+    ++n;
+    std::stringstream ls(line);
+    std::string cell;
+    for (int i = 0; std::getline(ls, cell, ','); ++i) {
+      if (i == col && !cell.empty() && std::fabs(std::strtod(cell.c_str(), nullptr) - kMarker) < 1e-12) {
+        ++rows;
+      }
+    }
+  }
+  EXPECT_GT(n, 1000) << csv;
+  return rows;
+}
+
+json summary(const fs::path& dir) {
+  const std::string text = read_file((dir / "summary.json").string());
+  if (text.empty()) {
+    ADD_FAILURE() << "no summary.json in " << dir;
+    return json::object();
+  }
+  return json::parse(text);
+}
+
+// "rogue: KEY VALUE" from the rogue's log.
+std::string rogue_value(const std::string& log, const std::string& key) {
+  const std::string tag = "rogue: " + key + " ";
+  const std::size_t at = log.find(tag);
+  if (at == std::string::npos) {
+    return "";
+  }
+  const std::size_t end = log.find('\n', at);
+  return log.substr(at + tag.size(), end - at - tag.size());
+}
+
+struct RogueRun {
+  int sim_code = -1;
+  int rogue_code = -1;
+  int marker_rows = -1;
+  json summary;
+  std::string rogue_log;
+  std::string sim_log;
+  std::string task_log;
+};
+
+// The task and the simulator (Example 1, 300 s, lockstep) on `domain`, secure or plain, with
+// a rogue publisher started first and running throughout.
+RogueRun run_with_rogue(const std::string& name, int domain, bool secure, bool rogue_secure_env,
+                        const std::vector<std::string>& rogue_args) {
+  RogueRun r;
+  const fs::path d = fresh_dir(name);
+  const std::string dom = std::to_string(domain);
+  std::vector<std::string> task_argv = {ACS_TASK_EXE, "--config", kSource + "/config/acs.toml",
+                                        "--lockstep", "--domain", dom};
+  std::vector<std::string> sim_argv = {ACS_SIM_EXE, "--scenario",
+                                       kSource + "/config/scenarios/example1.toml", "--duration",
+                                       "300", "--out", (d / "out").string(), "--no-plots",
+                                       "--quiet", "--controller", "dds-lockstep", "--domain", dom};
+  if (secure) {
+    task_argv.insert(task_argv.end(), {"--security", kPki});
+    sim_argv.insert(sim_argv.end(), {"--security", kPki});
+  }
+  std::vector<std::string> rogue_argv = {ROGUE_EXE, "--domain", dom, "--seconds", "90",
+                                         "--marker", "0.012345678901", "--mode-commands"};
+  rogue_argv.insert(rogue_argv.end(), rogue_args.begin(), rogue_args.end());
+  ChildProcess rogue;
+  EXPECT_TRUE(rogue.start(rogue_argv, env_for(rogue_secure_env), (d / "rogue.log").string()));
+  ChildProcess task;
+  EXPECT_TRUE(task.start(task_argv, env_for(secure), (d / "task.log").string()));
+  r.sim_code = run_to_end(sim_argv, env_for(secure), d / "sim.log", 120.0);
+  EXPECT_TRUE(task.signal(SIGTERM));
+  int code = -1;
+  EXPECT_TRUE(task.wait(10.0, code));
+  EXPECT_EQ(code, 0) << read_file((d / "task.log").string());
+  rogue.signal(SIGTERM);  // it prints its counts and stops
+  if (!rogue.wait(30.0, r.rogue_code)) {
+    ADD_FAILURE() << "rogue did not stop";
+  }
+  r.rogue_log = read_file((d / "rogue.log").string());
+  r.sim_log = read_file((d / "sim.log").string());
+  r.task_log = read_file((d / "task.log").string());
+  if (r.sim_code == 0) {
+    r.marker_rows = marker_rows(d / "out" / "telemetry.csv");
+    r.summary = summary(d / "out");
+  }
+  return r;
+}
+
+// The middleware must keep the rogue away entirely: the simulator runs as if it were not
+// there, applies none of its commands, and has nothing to refuse itself.
+void expect_kept_out(const RogueRun& r) {
+  ASSERT_EQ(r.sim_code, 0) << r.sim_log;
+  EXPECT_EQ(r.marker_rows, 0) << "rogue torque commands applied";
+  const json& dds = r.summary["dds"];
+  EXPECT_EQ(dds["replies"], dds["samples_sent"]);
+  EXPECT_EQ(dds["reply_timeouts"], 0);
+  ASSERT_TRUE(dds.contains("security")) << dds.dump();
+  EXPECT_EQ(dds["security"]["torques_refused_sender"], 0);
+  EXPECT_EQ(dds["security"]["torque_writers_refused"], 0);
+  EXPECT_EQ(dds["task"]["commands_accepted"], 0);
+  EXPECT_EQ(dds["task"]["safe_entries"], 0);
+}
+
+// The secure XML alone (no QoS properties) really loads the plugins and the identity: the
+// participant's GUID prefix is the one derived from the certificate. The plain XML is not.
+TEST(SecurityProfile, SecureXmlLoadsThePluginsAndTheIdentity) {
+  const fs::path d = fresh_dir("security_xml");
+  std::vector<std::string> env = env_for(true);
+  env.push_back("ACS_IDENTITY=operator");
+  const std::string cert = kPki + "/operator/cert.pem";
+  EXPECT_EQ(run_to_end({ROGUE_EXE, "--domain", "10", "--probe-prefix", cert}, env, d / "secure.log", 30.0), 0)
+      << read_file((d / "secure.log").string());
+  EXPECT_EQ(run_to_end({ROGUE_EXE, "--domain", "10", "--probe-prefix", cert}, env_for(false),
+                       d / "plain.log", 30.0),
+            1)
+      << read_file((d / "plain.log").string());
+}
+
+// Example 1 through both programs on the secure and on the plain bus: the same telemetry to
+// the last bit; the round trips of both are printed (README "DDS Security").
+TEST(SecurityLoopback, Example1SecureEqualsPlain) {
+  const fs::path d = fresh_dir("security_example1");
+  const std::string scenario = kSource + "/config/scenarios/example1.toml";
+  double p50[2] = {0, 0};
+  double p99[2] = {0, 0};
+  for (int secure = 0; secure < 2; ++secure) {
+    const std::string tag = secure != 0 ? "secure" : "plain";
+    const std::string dom = secure != 0 ? "11" : "12";
+    std::vector<std::string> task_argv = {ACS_TASK_EXE, "--config", kSource + "/config/acs.toml",
+                                          "--lockstep", "--domain", dom};
+    std::vector<std::string> sim_argv = {ACS_SIM_EXE, "--scenario", scenario, "--out",
+                                         (d / tag).string(), "--no-plots", "--quiet",
+                                         "--controller", "dds-lockstep", "--domain", dom};
+    if (secure != 0) {
+      task_argv.insert(task_argv.end(), {"--security", kPki});
+      sim_argv.insert(sim_argv.end(), {"--security", kPki});
+    }
+    ChildProcess task;
+    ASSERT_TRUE(task.start(task_argv, env_for(secure != 0), (d / (tag + "_task.log")).string()));
+    ASSERT_EQ(run_to_end(sim_argv, env_for(secure != 0), d / (tag + "_sim.log"), 120.0), 0)
+        << read_file((d / (tag + "_sim.log")).string());
+    ASSERT_TRUE(task.signal(SIGTERM));
+    int code = -1;
+    ASSERT_TRUE(task.wait(10.0, code));
+    EXPECT_EQ(code, 0);
+    const json s = summary(d / tag);
+    EXPECT_EQ(s["dds"]["reply_timeouts"], 0);
+    EXPECT_EQ(s["dds"]["replies"], 15001);
+    EXPECT_EQ(s["dds"].contains("security"), secure != 0);
+    p50[secure] = s["dds"]["round_trip_p50_s"].get<double>();
+    p99[secure] = s["dds"]["round_trip_p99_s"].get<double>();
+  }
+  const std::string a = read_file((d / "plain" / "telemetry.csv").string());
+  const std::string b = read_file((d / "secure" / "telemetry.csv").string());
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_TRUE(a == b) << "secure telemetry differs from plain";
+  std::printf("round trip p50 / p99: plain %.1f / %.1f us, secure %.1f / %.1f us (+%.1f us p50)\n",
+              p50[0] * 1e6, p99[0] * 1e6, p50[1] * 1e6, p99[1] * 1e6, (p50[1] - p50[0]) * 1e6);
+}
+
+// Control: on the plain bus the same rogue does get its torque applied (so the rogue tests
+// below can fail), and an unauthenticated participant reads every sample.
+TEST(SecurityRogue, PlainBusControlRogueTorqueIsApplied) {
+  const RogueRun r = run_with_rogue("security_rogue_control", 13, false, false, {});
+  ASSERT_EQ(r.sim_code, 0) << r.sim_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
+  EXPECT_GE(std::atoi(rogue_value(r.rogue_log, "readers_matched_max").c_str()), 1) << r.rogue_log;
+  EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "samples_read").c_str()), 100) << r.rogue_log;
+  EXPECT_GT(r.marker_rows, 0) << "the rogue never got a torque applied on the plain bus";
+  std::printf("plain bus: %d of 3000 steps flew the rogue's torque\n", r.marker_rows);
+}
+
+// A participant without security on the secure bus: not matched, reads nothing.
+TEST(SecurityRogue, NoSecurityIsKeptOut) {
+  const RogueRun r = run_with_rogue("security_rogue_plain", 14, true, false, {});
+  expect_kept_out(r);
+  EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "readers_matched_max"), "0") << r.rogue_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "samples_read"), "0") << r.rogue_log;
+}
+
+// A valid identity without publish permission: its own library refuses the writer.
+TEST(SecurityRogue, ValidIdentityWithoutPublishPermissionIsKeptOut) {
+  const RogueRun r = run_with_rogue("security_rogue_intruder", 15, true, true, real_trust("intruder"));
+  expect_kept_out(r);
+  EXPECT_EQ(r.rogue_code, 3) << r.rogue_log;
+  EXPECT_NE(r.rogue_log.find("torque_writer refused: Not Allowed By Security"), std::string::npos)
+      << r.rogue_log;
+}
+
+// An identity from another identity CA (its own trust anchor): authentication fails.
+TEST(SecurityRogue, IdentityFromAnotherCaIsKeptOut) {
+  const RogueRun r = run_with_rogue(
+      "security_rogue_alien", 16, true, true,
+      rogue_identity("alien", kPki + "/foreign/identity/ca.pem", kPki + "/permissions_ca.pem",
+                     kPki + "/governance.p7s"));
+  expect_kept_out(r);
+  EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "readers_matched_max"), "0") << r.rogue_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "samples_read"), "0") << r.rogue_log;
+}
+
+// Permissions (granting torque) signed by another permissions CA: refused at the handshake.
+TEST(SecurityRogue, PermissionsFromAnotherCaAreKeptOut) {
+  const RogueRun r = run_with_rogue(
+      "security_rogue_forger", 17, true, true,
+      rogue_identity("forger", kPki + "/identity_ca.pem", kPki + "/foreign/permissions/ca.pem",
+                     kPki + "/foreign/governance.p7s"));
+  expect_kept_out(r);
+  EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "readers_matched_max"), "0") << r.rogue_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "samples_read"), "0") << r.rogue_log;
+}
+
+// A valid identity with signed permission to publish TorqueCommand and ModeCommand (and to
+// read the samples, so it answers each one at once): the middleware lets it in; the pins in
+// the simulator and the task refuse every sample, and both count them.
+TEST(SecurityRogue, PermittedWriterThatIsNotTheControllerIsRefusedByThePin) {
+  const RogueRun r = run_with_rogue("security_rogue_impostor", 18, true, true, real_trust("impostor"));
+  ASSERT_EQ(r.sim_code, 0) << r.sim_log;
+  EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
+  EXPECT_GE(std::atoi(rogue_value(r.rogue_log, "readers_matched_max").c_str()), 1)
+      << "the impostor should pass the middleware: " << r.rogue_log;
+  EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "samples_read").c_str()), 100) << r.rogue_log;
+  EXPECT_EQ(r.marker_rows, 0) << "rogue torque commands applied";
+  const json& dds = r.summary["dds"];
+  EXPECT_EQ(dds["replies"], dds["samples_sent"]);
+  EXPECT_EQ(dds["reply_timeouts"], 0);
+  EXPECT_GT(dds["security"]["torques_refused_sender"].get<std::uint64_t>(), 100u) << dds.dump();
+  EXPECT_EQ(dds["security"]["torque_writers_refused"], 1);
+  EXPECT_GT(dds["security"]["task_commands_refused_sender"].get<std::uint64_t>(), 0u) << dds.dump();
+  EXPECT_EQ(dds["task"]["commands_accepted"], 0);
+  EXPECT_EQ(dds["task"]["safe_entries"], 0);
+  EXPECT_NE(r.sim_log.find("refused writer"), std::string::npos) << r.sim_log;
+  EXPECT_NE(r.task_log.find("refused writer"), std::string::npos) << r.task_log;
+  EXPECT_NE(r.task_log.find("commands refused (writer not the operator)"), std::string::npos);
+  std::printf("impostor: %llu torque commands refused by the simulator's pin, %llu mode "
+              "commands by the task's\n",
+              static_cast<unsigned long long>(dds["security"]["torques_refused_sender"].get<std::uint64_t>()),
+              static_cast<unsigned long long>(dds["security"]["task_commands_refused_sender"].get<std::uint64_t>()));
+}
+
+// A copy of the PKI with one file replaced (empty `from`: removed).
+fs::path broken_pki(const std::string& name, const std::string& file, const std::string& from) {
+  const fs::path d = fs::path(ACS_BINARY_DIR) / name;
+  fs::remove_all(d);
+  fs::copy(kPki, d, fs::copy_options::recursive);
+  fs::remove(d / file);
+  if (!from.empty()) {
+    fs::copy_file(fs::path(kPki) / from, d / file);
+  }
+  return d;
+}
+
+struct BrokenCase {
+  const char* name;
+  const char* file;
+  const char* from;
+  const char* says;  // part of the message
+};
+
+// acs_task --security with a missing, expired or wrong file stops before DDS, exit 2, and
+// says which file and why.
+TEST(SecurityStart, TaskRefusesMissingExpiredOrWrongFiles) {
+  const BrokenCase cases[] = {
+      {"missing_key", "controller/key.pem", "", "controller/key.pem: cannot open"},
+      {"expired_cert", "controller/cert.pem", "expired/cert.pem", "certificate expired on"},
+      {"foreign_cert", "controller/cert.pem", "alien/cert.pem", "not issued by the CA"},
+      {"wrong_key", "controller/key.pem", "actuator/key.pem", "not the private key of"},
+      {"foreign_permissions", "controller/permissions.p7s", "forger/permissions.p7s",
+       "not signed by the permissions CA"},
+      {"foreign_governance", "governance.p7s", "foreign/governance.p7s", "not signed by the permissions CA"},
+      {"other_subject", "controller/permissions.p7s", "actuator/permissions.p7s", "no grant for the subject"},
+      {"missing_operator_cert", "operator/cert.pem", "", "operator/cert.pem: cannot open"},
+  };
+  for (const BrokenCase& c : cases) {
+    const fs::path pki = broken_pki(std::string("security_broken_task_") + c.name, c.file, c.from);
+    const fs::path log = fs::path(ACS_BINARY_DIR) / (std::string("security_broken_task_") + c.name + ".log");
+    fs::remove(log);
+    EXPECT_EQ(run_to_end({ACS_TASK_EXE, "--config", kSource + "/config/acs.toml", "--lockstep",
+                          "--domain", "19", "--security", pki.string()},
+                         env_for(true), log, 30.0),
+              2)
+        << c.name;
+    const std::string text = read_file(log.string());
+    EXPECT_NE(text.find(c.says), std::string::npos) << c.name << ": " << text;
+    EXPECT_EQ(text.find("running lockstep"), std::string::npos) << c.name << ": " << text;
+  }
+}
+
+TEST(SecurityStart, SimulatorRefusesMissingExpiredOrWrongFiles) {
+  const BrokenCase cases[] = {
+      {"missing_key", "actuator/key.pem", "", "actuator/key.pem: cannot open"},
+      {"expired_controller_cert", "controller/cert.pem", "expired/cert.pem", "certificate expired on"},
+      {"foreign_cert", "actuator/cert.pem", "alien/cert.pem", "not issued by the CA"},
+      {"foreign_operator_permissions", "operator/permissions.p7s", "forger/permissions.p7s",
+       "not signed by the permissions CA"},
+      {"missing_identity_ca", "identity_ca.pem", "", "identity_ca.pem: cannot open"},
+  };
+  for (const BrokenCase& c : cases) {
+    const fs::path pki = broken_pki(std::string("security_broken_sim_") + c.name, c.file, c.from);
+    const fs::path log = fs::path(ACS_BINARY_DIR) / (std::string("security_broken_sim_") + c.name + ".log");
+    fs::remove(log);
+    EXPECT_EQ(run_to_end({ACS_SIM_EXE, "--scenario", kSource + "/config/scenarios/example1.toml",
+                          "--out", (fs::path(ACS_BINARY_DIR) / "security_broken_out").string(),
+                          "--no-plots", "--quiet", "--controller", "dds-lockstep", "--domain",
+                          "19", "--connect-timeout", "2", "--security", pki.string()},
+                         env_for(true), log, 30.0),
+              2)
+        << c.name;
+    const std::string text = read_file(log.string());
+    EXPECT_NE(text.find(c.says), std::string::npos) << c.name << ": " << text;
+  }
+}
+
+}  // namespace
