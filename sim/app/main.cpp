@@ -16,9 +16,12 @@
 #ifndef ACS_SIM_NO_DDS
 #include "acs_sim/dds_port.hpp"
 #endif
+#include "acs_sim/fault_injector.hpp"
 #include "acs_sim/inprocess_port.hpp"
 #include "acs_sim/scenario.hpp"
 #include "acs_sim/simulation.hpp"
+#include "campaign.hpp"
+#include "faults_cli.hpp"
 #include "outputs.hpp"
 #include "plots.hpp"
 
@@ -166,6 +169,54 @@ int main(int argc, char** argv) {
       ->type_name("SCALE")
       ->check(CLI::IsMember({"both", "linear", "log"}))
       ->capture_default_str();
+  acs::sim::FaultConfig faults;
+  acs::sim::app::add_fault_options(app, faults);
+
+  // Monte Carlo campaign (in process).
+  acs::sim::app::CampaignOptions campaign;
+  std::uint64_t case_seed = 0;
+  bool fixed_attitude = false;
+  bool fixed_target = false;
+  {
+    const char* g = "Monte Carlo campaign (in process; see README)";
+    acs::sim::app::CampaignRanges& r = campaign.ranges;
+    app.add_option("--campaign", campaign.cases,
+                   "Run N perturbed cases of the scenario and write campaign.json, campaign.csv "
+                   "and settle_hist.png into --out")
+        ->group(g)->type_name("N")->check(CLI::Range(1ull, 10000000ull));
+    app.add_option("--jobs,-j", campaign.jobs, "Campaign threads (default: every core)")
+        ->group(g)->type_name("J")->check(CLI::Range(1u, 256u));
+    app.add_option("--campaign-seed", campaign.seed, "Campaign seed (default: the scenario's seed)")
+        ->group(g)->type_name("S");
+    app.add_option("--campaign-deadline", campaign.deadline_s,
+                   "Psi must be below the threshold by this time (default: the run's end)")
+        ->group(g)->type_name("S")->check(CLI::PositiveNumber);
+    app.add_option("--case-seed", case_seed,
+                   "Rerun one campaign case alone (with full outputs) from the seed in its report")
+        ->group(g)->type_name("SEED");
+    app.add_option("--campaign-rate-max", r.rate_max_rad_s, "Initial rate |w0| uniform in [0, X] rad/s")
+        ->group(g)->capture_default_str();
+    app.add_option("--campaign-inertia-spread", r.inertia_spread,
+                   "Truth principal moments x U[1-X, 1+X] (the controller keeps its model)")
+        ->group(g)->capture_default_str();
+    app.add_option("--campaign-inertia-products", r.inertia_products,
+                   "Truth products of inertia U[-X, X] x mean moment")->group(g)->capture_default_str();
+    app.add_option("--campaign-noise-scale", r.noise_scale_max, "Every sensor noise sigma x U[0, X]")
+        ->group(g)->capture_default_str();
+    app.add_option("--campaign-torque-scale-min", r.torque_scale_min, "Torque limit x U[min, max]")
+        ->group(g)->capture_default_str();
+    app.add_option("--campaign-torque-scale-max", r.torque_scale_max, "Torque limit x U[min, max]")
+        ->group(g)->capture_default_str();
+    app.add_option("--campaign-lat-max", r.station_lat_max_deg,
+                   "Ground station latitude within +-X deg (uniform on the sphere)")
+        ->group(g)->capture_default_str();
+    app.add_option("--campaign-antipodal-cone", r.antipodal_cone_deg,
+                   "Stabilization cases with psi0 > 180 - X deg are reported apart")
+        ->group(g)->capture_default_str();
+    app.add_flag("--campaign-fixed-attitude", fixed_attitude,
+                 "Keep the scenario's initial attitude and rate")->group(g);
+    app.add_flag("--campaign-fixed-target", fixed_target, "Keep the scenario's target")->group(g);
+  }
   app.footer(
       "Outputs: telemetry.csv (one row per control step, %.17g numbers; byte-identical for the "
       "same scenario and seed), summary.json, psi.png, rates.png, q_B.png, torque.png, plots.gp "
@@ -201,6 +252,65 @@ int main(int argc, char** argv) {
   }
   if (out_dir.empty()) {
     out_dir = "out/" + spec.name;
+  }
+  campaign.ranges.randomize_attitude = !fixed_attitude;
+  campaign.ranges.randomize_target = !fixed_target;
+  if (campaign.cases > 0 || case_seed != 0) {
+    if (controller != "in-process" || faults.any()) {
+      std::fprintf(stderr, "acs_sim: --campaign/--case-seed run in process, without --fault-*\n");
+      return kExitBadInput;
+    }
+    if (!campaign.ranges.validate(&error)) {
+      std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+  }
+  if (campaign.cases > 0) {
+    if (case_seed != 0) {
+      std::fprintf(stderr, "acs_sim: --campaign and --case-seed exclude each other\n");
+      return kExitBadInput;
+    }
+    if (seed_opt->count() == 0 && app.count("--campaign-seed") == 0) {
+      campaign.seed = spec.sim.seed;
+    }
+    campaign.out_dir = out_dir;
+    campaign.progress = !quiet;
+    campaign.plots = !no_plots;
+    const int crc = acs::sim::app::run_campaign(spec, campaign);
+    return crc == 2 ? kExitBadInput : crc;
+  }
+  if (case_seed != 0) {
+    acs::sim::ScenarioSpec one;
+    if (!acs::sim::app::perturb_case(spec, campaign.ranges, case_seed, one, &error)) {
+      std::fprintf(stderr, "acs_sim: --case-seed %llu: %s\n",
+                   static_cast<unsigned long long>(case_seed), error.c_str());
+      return kExitBadInput;
+    }
+    spec = one;
+  }
+
+  if (faults.any()) {
+    std::string why;
+    if (controller != "dds-lockstep") {
+      std::fprintf(stderr, "acs_sim: --fault-*: fault injection needs --controller dds-lockstep "
+                           "(got %s): its accounting is exact only when the simulator owns time\n",
+                   controller.c_str());
+      return kExitBadInput;
+    }
+    if (!faults.validate(&why)) {
+      std::fprintf(stderr, "acs_sim: --fault-*: %s\n", why.c_str());
+      return kExitBadInput;
+    }
+    // Up to delay_max held samples, the current one and its duplicate can go out in one step:
+    // the reader must keep them all (KEEP_LAST), or DDS itself would drop some uncounted.
+    const std::uint32_t need = faults.delay_steps_max + 3;
+    if (spec.task.dds.history_depth < need) {
+      std::fprintf(stderr, "acs_sim: --fault-*: %s: dds.history_depth = %u is too small for fault "
+                           "injection with --fault-delay-max %u: needs >= %u\n",
+                   spec.controller_config_path.c_str(), spec.task.dds.history_depth,
+                   faults.delay_steps_max, need);
+      return kExitBadInput;
+    }
   }
 
   // The controller: linked in, or acs_task across DDS.
@@ -261,6 +371,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "acs_sim: --security needs --controller dds-lockstep or dds-realtime\n");
     return kExitBadInput;
   }
+  acs::sim::FaultInjectingPort injector;
+  const bool inject = faults.any();
+  if (inject) {
+    if (!injector.configure(faults, *port, &error)) {
+      std::fprintf(stderr, "acs_sim: --fault-*: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    port = &injector;
+  }
   auto sim = std::make_unique<acs::sim::Simulation>();
   if (!sim->configure(spec.sim, *port, &error)) {
     std::fprintf(stderr, "acs_sim: %s: %s\n", scenario_path.c_str(), error.c_str());
@@ -289,12 +408,15 @@ int main(int argc, char** argv) {
   try {
     while (!sim->done()) {
       const acs::sim::StepRecord& r = sim->step();
-      csv.write(r);
+      csv.write(r, inject ? injector.last_step_faults() : 0u);
       t_last = r.t_s;
       progress.update(r.t_s, r.step);
     }
   } catch (const std::exception& ex) {
     info.status = std::string("failed: ") + ex.what();
+  }
+  if (inject) {
+    injector.flush();  // samples still held back go out, so the accounting is complete
   }
   info.wall_s = seconds_since(t0);
   progress.finish(t_last);
@@ -340,7 +462,28 @@ int main(int argc, char** argv) {
     d.torque_writers_refused = st.torque_writers_refused;
   }
 #endif
+  bool faults_match = true;
+  acs::sim::app::TaskCounts task_counts;
+  bool have_task_counts = false;
+#ifndef ACS_SIM_NO_DDS
+  if (inject && info.dds.have_health) {
+    have_task_counts = true;
+    task_counts.samples_received = info.dds.task_samples_received;
+    task_counts.samples_rejected = info.dds.task_samples_rejected;
+    task_counts.samples_out_of_order = info.dds.task_samples_out_of_order;
+    task_counts.samples_missing = info.dds.task_samples_missing;
+    task_counts.link_losses = info.dds.task_link_losses;
+  }
+#endif
+  if (inject) {
+    const acs::sim::app::TaskCounts* tc = have_task_counts ? &task_counts : nullptr;
+    info.extra["faults"] = acs::sim::app::fault_report(injector.counts(), tc);
+    faults_match = info.extra["faults"]["counts_match"].get<bool>();
+  }
   info.rows = csv.rows();
+  if (inject && !faults_match && info.status == "ok") {
+    info.status = "failed: the task's counts do not match the injected faults (summary.json faults)";
+  }
   int rc = info.status == "ok" ? kExitOk : kExitRuntime;
   if (!csv.close(error)) {
     std::fprintf(stderr, "acs_sim: %s/%s\n", out_dir.c_str(), error.c_str());
@@ -439,6 +582,10 @@ int main(int argc, char** argv) {
                     d.torque_writers_refused, d.pinned_controller_prefix.c_str(),
                     static_cast<unsigned long long>(d.task_commands_refused_sender));
       }
+    }
+    if (inject) {
+      (void)acs::sim::app::print_fault_table(injector.counts(),
+                                             have_task_counts ? &task_counts : nullptr);
     }
     std::printf("  outputs       %s/ (telemetry.csv, summary.json%s)\n", out_dir.c_str(),
                 pngs.empty() ? "" : ", psi.png, rates.png, q_B.png, torque.png");

@@ -42,7 +42,7 @@ const char* telemetry_header() {
          "torque_cmd_B_x,torque_cmd_B_y,torque_cmd_B_z,"
          "q_B_x,q_B_y,q_B_z,"
          "qhat_B_x,qhat_B_y,qhat_B_z,qhat_err_deg,"
-         "mode,status,saturated,clipped,reply_received,time_to_go_s";
+         "mode,status,saturated,clipped,reply_received,time_to_go_s,faults";
 }
 
 TelemetryWriter::~TelemetryWriter() {
@@ -65,7 +65,7 @@ bool TelemetryWriter::open(const std::string& path, const ActuatorConfig& actuat
   return true;
 }
 
-void TelemetryWriter::write(const StepRecord& r) {
+void TelemetryWriter::write(const StepRecord& r, std::uint32_t faults) {
   std::string& b = buf_;
   put(b, r.step);
   b += ',';
@@ -97,6 +97,8 @@ void TelemetryWriter::write(const StepRecord& r) {
   b += clipped ? ",1" : ",0";
   b += r.reply_received ? ",1," : ",0,";
   put(b, r.time_to_go_s);
+  b += ',';
+  put(b, static_cast<std::uint64_t>(faults));
   b += '\n';
   ++rows_;
   if (b.size() > (1u << 20) - 1024) {
@@ -209,6 +211,9 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
       };
     }
     j["dds"] = dds;
+  }
+  for (const auto& item : info.extra.items()) {
+    j[item.key()] = item.value();
   }
   j["warnings"] = spec.warnings;
   std::ofstream f(path, std::ios::binary | std::ios::trunc);

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "acs_sim/scenario.hpp"
 #include "acs_sim/simulation.hpp"
 
@@ -22,7 +24,8 @@ class TelemetryWriter {
   ~TelemetryWriter();
 
   bool open(const std::string& path, const ActuatorConfig& actuator, std::string& why);
-  void write(const StepRecord& r);
+  // faults: the step's fault-injection bits (acs_sim/fault_injector.hpp), 0 without.
+  void write(const StepRecord& r, std::uint32_t faults = 0);
   bool close(std::string& why);  // flushes; false on a write error
   std::uint64_t rows() const { return rows_; }
 
@@ -78,6 +81,8 @@ struct RunInfo {
   std::string status = "ok";  // "ok" or "failed: reason"
   std::uint64_t rows = 0;
   DdsInfo dds{};
+  // Further sections for summary.json (fault injection), written as given.
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 };
 
 // summary.json: the engine's Summary (settle_time_s and terminal_error_deg null when not

@@ -333,6 +333,12 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
   take_health();
 }
 
+bool DdsPort::send_unanswered(const SensorSample& sample) {
+  const bool ok = io_.write_sample(to_msg(sample));
+  ++stats_.samples_sent;
+  return ok;
+}
+
 bool DdsPort::wait_for_ack(std::uint64_t counter, double timeout_s, bool& accepted) {
   const std::uint64_t accepted_before = stats_.have_health ? stats_.last_health.commands_accepted : 0;
   const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
