@@ -68,7 +68,8 @@ struct CubicSegment {
                           const Vec3& x1, const Vec3& x1_dot) noexcept;
   // (67), (72), (73) at time t_s (clamped to the segment).
   void evaluate(double t_s, Vec3& x, Vec3& x_dot, Vec3& tau) const noexcept;
-  // min over the segment of ‖x(t)‖ and where it occurs.
+  // min over the segment of ‖x(t)‖ and where it occurs; NaN when ‖x‖ is not finite somewhere
+  // on it (overflow).
   void min_norm(double& delta_min, double& t_at_min_s) const noexcept;
 };
 

@@ -1,6 +1,7 @@
 #include "acs/reorientation.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "acs/quaternion.hpp"
 #include "acs/unit_vector.hpp"
@@ -65,9 +66,12 @@ void CubicSegment::min_norm(double& delta_min, double& t_at_min_s) const noexcep
   Vec3 x;
   Vec3 xd;
   Vec3 tau;
+  bool finite = true;
   auto norm_at = [&](double s) {
     evaluate(t0_s + s, x, xd, tau);
-    return x.norm();
+    const double n = x.norm();
+    finite = finite && std::isfinite(n);
+    return n;
   };
   int best = 0;
   double best_val = norm_at(0.0);
@@ -111,7 +115,9 @@ void CubicSegment::min_norm(double& delta_min, double& t_at_min_s) const noexcep
     best_val = fb;
     s_min = b;
   }
-  delta_min = best_val;
+  // An overflow anywhere (huge durations or rates) makes the segment unusable: NaN, which no
+  // limit accepts.
+  delta_min = finite ? best_val : std::numeric_limits<double>::quiet_NaN();
   t_at_min_s = t0_s + s_min;
 }
 
@@ -121,6 +127,11 @@ void ReorientationPlan::measure_delta() noexcept {
     double d = 0.0;
     double t = 0.0;
     seg_[i].min_norm(d, t);
+    if (std::isnan(d)) {
+      delta_min_ = d;  // a segment that overflows: the plan is unusable
+      t_delta_min_s_ = t;
+      return;
+    }
     if (d < delta_min_) {
       delta_min_ = d;
       t_delta_min_s_ = t;
@@ -156,6 +167,10 @@ Status ReorientationPlan::build(const BoundaryConditions& bc_in,
   seg_[0] = CubicSegment::fit(bc.t0_s, T, bc.q_B_t0, bc.q_B_dot_t0, bc.q_B_t1, bc.q_B_dot_t1);
   n_segments_ = 1;
   measure_delta();
+  if (std::isnan(delta_min_)) {
+    n_segments_ = 0;
+    return Status::kOutOfRange;  // x(t) overflows: T or the rates far beyond any manoeuvre
+  }
   if (delta_min_ >= delta_limit) {
     return Status::kOk;
   }
@@ -191,6 +206,10 @@ Status ReorientationPlan::build(const BoundaryConditions& bc_in,
   seg_[1] = CubicSegment::fit(t_via, 0.5 * T, q_via, q_via_dot, q1, bc.q_B_dot_t1);
   n_segments_ = 2;
   measure_delta();
+  if (std::isnan(delta_min_)) {
+    n_segments_ = 0;
+    return Status::kOutOfRange;
+  }
   if (delta_min_ >= delta_limit) {
     return Status::kPlanRepaired;
   }

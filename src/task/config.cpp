@@ -567,9 +567,14 @@ bool parse_impl(std::string_view text, const char* source_name, TaskConfig& out,
     const std::string_view d = e.description();
     std::snprintf(err.message, ConfigError::kCapacity, "%s:%u:%u: syntax: %.*s", source_name,
                   err.line, err.column, static_cast<int>(d.size()), d.data());
+    make_one_line(err.message);
     return false;
   }
-  return read_all(result.table(), source_name, out, err);
+  const bool ok = read_all(result.table(), source_name, out, err);
+  if (!ok) {
+    make_one_line(err.message);  // a key name may hold escaped control characters
+  }
+  return ok;
 }
 
 }  // namespace

@@ -29,6 +29,15 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
   enum class State : std::uint8_t { kNormal, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral };
   State st = State::kNormal;
   bool after_line_backslash = false;  // in kMlBasic: after '\' and only whitespace since
+  // The last character in kNormal other than space and tab ('\n' at a line start): a quote
+  // opens a string only where TOML allows one (a key at a line start or after '.', '[', '{'
+  // or ',', a value after '=', '[' or ','). Elsewhere toml++ does not read a string and may
+  // test the characters after the quote for whitespace, so they stay in kNormal.
+  char prev = '\n';
+  // After '.', a quote is a quoted key only in a key: not after '=' on the line nor inside an
+  // array (there `0.'...` is a malformed float whose rest toml++ reads as one token).
+  bool eq_on_line = false;
+  std::uint32_t array_depth = 0;
   std::uint32_t line = 1;
   std::uint32_t column = 0;
   const std::size_t n = text.size();
@@ -36,6 +45,10 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
     std::size_t k = 0;
     while (i + k < n && text[i + k] == q) ++k;
     return k;
+  };
+  auto refuse = [&]() {
+    where = TomlGuardError{line, column > 0 ? column : 1};  // 0: a stray continuation byte
+    return false;
   };
   std::size_t start = 0;
   if (n >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") {
@@ -53,18 +66,36 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
       if (st == State::kComment || st == State::kBasic || st == State::kLiteral) {
         st = State::kNormal;  // toml++ ends (or refuses) these at the line break
       }
+      if (st == State::kNormal) {
+        prev = '\n';
+        eq_on_line = false;
+      }
       continue;
     }
     const bool non_ascii = c >= 0x80;
     switch (st) {
       case State::kNormal:
         if (non_ascii) {
-          where = TomlGuardError{line, column > 0 ? column : 1};  // 0: a stray UTF-8 continuation byte
-          return false;
+          return refuse();
+        }
+        if (c == ' ' || c == '\t') {
+          break;
         }
         if (c == '#') {
           st = State::kComment;
-        } else if (c == '"' || c == '\'') {
+        } else if (c == '=') {
+          eq_on_line = true;
+        } else if (c == '[') {
+          if (prev == '=' || prev == ',' || (prev == '[' && array_depth > 0)) {
+            ++array_depth;  // an array, not a [table] header
+          }
+        } else if (c == ']') {
+          if (array_depth > 0) {
+            --array_depth;
+          }
+        } else if ((c == '"' || c == '\'') &&
+                   (prev == '\n' || prev == '=' || prev == '[' || prev == '{' || prev == ',' ||
+                    (prev == '.' && !eq_on_line && array_depth == 0))) {
           const bool multi = run_of(i, static_cast<char>(c)) >= 3;
           st = c == '"' ? (multi ? State::kMlBasic : State::kBasic)
                         : (multi ? State::kMlLiteral : State::kLiteral);
@@ -73,6 +104,7 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
             column += 2;
           }
         }
+        prev = static_cast<char>(c);
         break;
       case State::kComment:
         break;
@@ -96,8 +128,7 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
             break;
           }
           if (non_ascii) {
-            where = TomlGuardError{line, column > 0 ? column : 1};  // 0: a stray UTF-8 continuation byte
-            return false;
+            return refuse();
           }
           after_line_backslash = false;
         }
@@ -134,6 +165,19 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
     }
   }
   return true;
+}
+
+// Error messages are one line, but toml++ quotes the offending text in its descriptions and
+// a quoted TOML key may hold any escaped character: control characters (a line break would
+// split the message) become spaces. Found by tests/fuzz/fuzz_scenario_loader.
+inline char printable(char c) noexcept {
+  const auto u = static_cast<unsigned char>(c);
+  return (u < 0x20 || u == 0x7f) ? ' ' : c;
+}
+inline void make_one_line(char* s) noexcept {
+  for (; *s != '\0'; ++s) {
+    *s = printable(*s);
+  }
 }
 
 }  // namespace acs::task

@@ -14,8 +14,9 @@
 //     q̂(t0) = q0/‖q0‖ and q̂(t1) = q1/‖q1‖ within tol_q, dq̂/dt at both ends equal to the
 //     given rates (radial part removed) within tol_v, where with R = ‖q̇0‖ + ‖q̇1‖ + π/T,
 //     T = t1 − t0 and u = ulp(max(|t0|, |t1|)):
-//         tol_q = 1e-9 + 1e-12 R T + 8 R u,   tol_v = 1e-9 (1 + R) + 100 (R / T) u
-//     (rounding of the cubic's terms, of magnitude R T, and of the via-point time t0 + T/2);
+//         tol_q = 1e-9 + 1e-12 R T + 8 R u,   tol_v = 1e-9 (1 + R) + 2 R tol_q + 100 (R / T) u
+//     (rounding of the cubic's terms, of magnitude R T, and of the via-point time t0 + T/2;
+//     an error in the direction turns the rate by as much);
 //   * evaluate() at any other time returns a documented Status (clamped to [t0, t1]).
 #include <algorithm>
 #include <limits>
@@ -164,7 +165,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double tmax = std::max(std::fabs(bc.t0_s), std::fabs(bc.t1_s));
   const double u = std::nextafter(tmax, HUGE_VAL) - tmax;
   const double tol_q = 1e-9 + 1e-12 * R * span + 8.0 * R * u;
-  const double tol_v = 1e-9 * (1.0 + R) + 100.0 * (R / span) * u;
+  const double tol_v = 1e-9 * (1.0 + R) + 2.0 * R * tol_q + 100.0 * (R / span) * u;
 
   auto check_point = [&](double t) {
     PlanPoint p;

@@ -6,11 +6,13 @@
 //   * no exception leaves the API (the loader throws internally; a leak aborts here);
 //   * accepted ⇒ a usable scenario: a non-empty name, duration_s >= control period > 0,
 //     the controller configuration accepted by validate(), commands in time order;
-//   * refused ⇒ a non-empty message whose last line is the scenario's own:
-//     "fuzz.toml:LINE:COLUMN: key: reason" (LINE, COLUMN >= 1, non-empty key and reason) or
+//   * refused ⇒ a non-empty message without control characters, at most two lines, whose
+//     last line is the scenario's own:
+//     "fuzz.toml:LINE:COLUMN: key: reason" (LINE, COLUMN >= 1, a non-empty reason) or
 //     "fuzz.toml: reason" (no position: the simulator's dry run, a runtime error); a bad
 //     controller configuration puts the task loader's "file:line:column: key: reason" line
 //     first (sim/scenario/README.md).
+#include <algorithm>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -50,11 +52,26 @@ bool positioned(const std::string& line, const std::string& file) {
   if (!digits(line, i) || line.compare(i, 2, ": ") != 0) return false;
   i += 2;
   const std::size_t sep = line.find(": ", i);
-  return sep != std::string::npos && sep > i && sep + 2 < line.size();
+  return sep != std::string::npos && sep + 2 < line.size();  // a key ("" is one) and a reason
+}
+
+const std::string* g_error = nullptr;
+
+void describe() {
+  if (g_error != nullptr) {
+    std::fprintf(stderr, "error message: [%s]\n", g_error->c_str());
+  }
 }
 
 void check_error(const std::string& error) {
+  g_error = &error;
+  fuzz::g_describe = describe;
   FUZZ_CHECK(!error.empty());
+  for (char ch : error) {
+    const auto u = static_cast<unsigned char>(ch);
+    FUZZ_CHECK(ch == '\n' || (u >= 0x20 && u != 0x7f));  // no control characters
+  }
+  FUZZ_CHECK(std::count(error.begin(), error.end(), '\n') <= 1);
   const std::size_t nl = error.rfind('\n');
   const std::string last = nl == std::string::npos ? error : error.substr(nl + 1);
   const bool plain = last.compare(0, kSource.size() + 2, kSource + ": ") == 0 &&

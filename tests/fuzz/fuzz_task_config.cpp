@@ -10,8 +10,9 @@
 //     and lease in (0, 3600]);
 //   * refused ⇒ `out` is untouched, and the message has the documented form
 //     "fuzz.toml:LINE:COLUMN: key: reason" with LINE, COLUMN >= 1 equal to err.line and
-//     err.column, a non-empty key and a non-empty reason (the message may be cut at
-//     ConfigError::kCapacity − 1 characters, then only the position prefix is checked);
+//     err.column, a key (empty for the quoted key "") and a non-empty reason (cut at
+//     ConfigError::kCapacity − 1 characters, then only the position prefix is checked), on
+//     one line without control characters;
 //   * the same text gives the same answer twice (no hidden state).
 #include <cstdlib>
 #include <cstring>
@@ -41,6 +42,10 @@ long digits(const char*& p) {
 void check_error(const task::ConfigError& err) {
   const std::size_t len = strnlen(err.message, task::ConfigError::kCapacity);
   FUZZ_CHECK(len < task::ConfigError::kCapacity);  // terminated
+  for (std::size_t i = 0; i < len; ++i) {
+    const auto ch = static_cast<unsigned char>(err.message[i]);
+    FUZZ_CHECK(ch >= 0x20 && ch != 0x7f);  // one line, no control characters
+  }
   const std::size_t src = std::strlen(kSource);
   FUZZ_CHECK(std::strncmp(err.message, kSource, src) == 0 && err.message[src] == ':');
   const char* p = err.message + src + 1;
@@ -56,9 +61,10 @@ void check_error(const task::ConfigError& err) {
   if (cut) {
     return;
   }
-  // "key: reason": a key (it may itself hold ": " when the TOML key is quoted), then a reason.
+  // "key: reason": a key (it may itself hold ": " when the TOML key is quoted, or be empty:
+  // "" is a valid quoted key), then a non-empty reason.
   const char* sep = std::strstr(p, ": ");
-  FUZZ_CHECK(sep != nullptr && sep > p && sep[2] != '\0');
+  FUZZ_CHECK(sep != nullptr && sep[2] != '\0');
 }
 
 void check_config(const task::TaskConfig& c) {

@@ -49,3 +49,14 @@ if(ACS_BUILD_SIM)
     LIBS acs_test_examples acs::sim_scenario acs::task_config LABELS scenario)
   target_compile_definitions(test_lyapunov_peer PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# --- regressions for what the fuzzers found (tests/fuzz) ---
+if(ACS_BUILD_SIM)
+  acs_add_gtest(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp
+    LIBS acs::core acs::task_config acs::sim_scenario)
+  target_compile_definitions(test_fuzz_regressions PRIVATE ACS_FUZZ_REGRESSION_SCENARIO=1)
+else()
+  acs_add_gtest(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp
+    LIBS acs::core acs::task_config)
+endif()
+target_compile_definitions(test_fuzz_regressions PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -958,20 +958,24 @@ bool parse_scenario(std::string_view text, const std::string& source_name,
     error = source_name + ":" + std::to_string(e.source().begin.line) + ":" +
             std::to_string(e.source().begin.column) + ": syntax: " +
             std::string(e.description());
+    for (char& ch : error) ch = acs::task::printable(ch);  // one line
     return false;
   }
   try {
     read_all(result.table(), source_name, base_dir, out);
   } catch (const Failure& f) {
     if (!f.verbatim.empty()) {
-      error = f.verbatim;
+      error = f.verbatim;  // the task loader's line (already one line), '\n', the scenario's
+      for (char& ch : error) ch = ch == '\n' ? ch : acs::task::printable(ch);
     } else {
       error = source_name + ":" + std::to_string(f.line) + ":" + std::to_string(f.column) + ": " +
               f.key + ": " + f.reason;
+      for (char& ch : error) ch = acs::task::printable(ch);  // a key may hold escapes
     }
     return false;
   } catch (const std::exception& ex) {  // e.g. kepler_to_cartesian on a value missed above
     error = source_name + ": " + ex.what();
+    for (char& ch : error) ch = acs::task::printable(ch);
     return false;
   }
   return true;
