@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # The main job: a scenario across two processes over Cyclone DDS on loopback.
-#   sim/loopback.sh [SCENARIO] [--realtime] [--time-scale X] [acs_sim options...]
+#   sim/loopback.sh [SCENARIO] [--realtime] [--secure] [--time-scale X] [acs_sim options...]
 #     SCENARIO   default config/scenarios/example1.toml (the paper's Example 1)
 #     --realtime acs_task on its own fixed-rate clock, acs_sim paced by the wall clock
 #                (default: lockstep, the simulator owns time)
+#     --secure   the DDS Security profile (README "DDS Security"): the PKI folder
+#                ACS_SECURITY_DIR (a team's own), or else a test PKI made once in
+#                BUILD_DIR/security by config/security/make-pki.sh;
+#                config/security/cyclonedds-secure-loopback.xml; both programs with --security
 # Installs what is missing, builds, starts acs_task with the controller configuration the
 # scenario names on a private DDS domain, runs acs_sim against it, prints the summary (Ψ0,
 # final Ψ, settle time, peak torque, round trips, sample→torque latency, cycle slips), writes
@@ -20,10 +24,12 @@ if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then
 fi
 mode=dds-lockstep
 task_mode=--lockstep
+secure=0
 sim_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --realtime) mode=dds-realtime; task_mode=""; shift ;;
+    --secure) secure=1; shift ;;
     *) sim_args+=("$1"); shift ;;
   esac
 done
@@ -41,9 +47,20 @@ out="out/$name"
 mkdir -p "$out"
 domain=${ACS_DOMAIN:-$(( 100 + $$ % 100 ))}
 export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml"
+security_args=()
+if [ "$secure" -eq 1 ]; then
+  if [ -z "${ACS_SECURITY_DIR:-}" ]; then  # a team's own PKI folder, or the test PKI
+    ACS_SECURITY_DIR=$build/security
+    "$root/config/security/make-pki.sh" "$ACS_SECURITY_DIR"  # once; kept afterwards
+  fi
+  export ACS_SECURITY_DIR
+  export CYCLONEDDS_URI="file://$root/config/security/cyclonedds-secure-loopback.xml"
+  security_args=(--security "$ACS_SECURITY_DIR")
+  echo "loopback: DDS Security profile from $ACS_SECURITY_DIR"
+fi
 
 echo "loopback: $scenario ($mode) on DDS domain $domain; controller configuration $config"
-"$task" --config "$config" --domain "$domain" $task_mode >"$out/task.log" 2>&1 &
+"$task" --config "$config" --domain "$domain" $task_mode "${security_args[@]}" >"$out/task.log" 2>&1 &
 task_pid=$!
 cleanup() {
   if kill -0 "$task_pid" 2>/dev/null; then
@@ -55,7 +72,7 @@ cleanup() {
 trap cleanup EXIT
 
 set +e
-"$sim" --scenario "$scenario" --controller "$mode" --domain "$domain" --out "$out" "${sim_args[@]}"
+"$sim" --scenario "$scenario" --controller "$mode" --domain "$domain" --out "$out" "${security_args[@]}" "${sim_args[@]}"
 rc=$?
 set -e
 kill -TERM "$task_pid"

@@ -12,6 +12,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libgeographiclib-dev liberfa-dev gnuplot-nox  # simulator
   nlohmann-json3-dev            # simulator (summary.json)
   cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)
+  openssl libssl-dev            # DDS Security profile: test PKI (openssl CLI), checks (libcrypto)
 )
 
 missing=()

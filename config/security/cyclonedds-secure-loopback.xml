@@ -5,7 +5,7 @@
      paths). The files come from the environment:
        ACS_SECURITY_DIR  the PKI folder (config/security/make-pki.sh BUILD/security)
        ACS_IDENTITY      the participant's identity in it: controller, actuator or operator
-     acs_task and acs_sim started with -security DIR set the same settings as participant
+     acs_task and acs_sim started with --security DIR set the same settings as participant
      QoS properties of their own (one identity per participant); this file is what a
      Cyclone tool or another program joins the secure bus with, e.g.
        ACS_SECURITY_DIR=build/security ACS_IDENTITY=operator \

@@ -9,6 +9,7 @@
 // domain ids above 230 in governance and permissions documents.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <time.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -157,6 +158,10 @@ RogueRun run_with_rogue(const std::string& name, int domain, bool secure, bool r
   EXPECT_TRUE(rogue.start(rogue_argv, env_for(rogue_secure_env), (d / "rogue.log").string()));
   ChildProcess task;
   EXPECT_TRUE(task.start(task_argv, env_for(secure), (d / "task.log").string()));
+  // Time for the rogue's discovery and handshakes (a first secure match takes about 0.2 s)
+  // before the run starts, so that a kept-out rogue was really kept out, not just late.
+  const timespec head_start{1, 500'000'000};
+  nanosleep(&head_start, nullptr);
   r.sim_code = run_to_end(sim_argv, env_for(secure), d / "sim.log", 120.0);
   EXPECT_TRUE(task.signal(SIGTERM));
   int code = -1;
