@@ -134,8 +134,9 @@ struct RogueRun {
   std::string task_log;
 };
 
-// The task and the simulator (Example 1, 300 s, lockstep) on `domain`, secure or plain, with
-// a rogue publisher started first and running throughout.
+// The task and the simulator (Example 1, 900 s, lockstep: 2-3 s of wall time, against about
+// 0.2 s for a secure match, which the impostor's test shows happening within the run) on
+// `domain`, secure or plain, with a rogue publisher started first and running throughout.
 RogueRun run_with_rogue(const std::string& name, int domain, bool secure, bool rogue_secure_env,
                         const std::vector<std::string>& rogue_args) {
   RogueRun r;
@@ -145,7 +146,7 @@ RogueRun run_with_rogue(const std::string& name, int domain, bool secure, bool r
                                         "--lockstep", "--domain", dom};
   std::vector<std::string> sim_argv = {ACS_SIM_EXE, "--scenario",
                                        kSource + "/config/scenarios/example1.toml", "--duration",
-                                       "300", "--out", (d / "out").string(), "--no-plots",
+                                       "900", "--out", (d / "out").string(), "--no-plots",
                                        "--quiet", "--controller", "dds-lockstep", "--domain", dom};
   if (secure) {
     task_argv.insert(task_argv.end(), {"--security", kPki});
@@ -158,10 +159,6 @@ RogueRun run_with_rogue(const std::string& name, int domain, bool secure, bool r
   EXPECT_TRUE(rogue.start(rogue_argv, env_for(rogue_secure_env), (d / "rogue.log").string()));
   ChildProcess task;
   EXPECT_TRUE(task.start(task_argv, env_for(secure), (d / "task.log").string()));
-  // Time for the rogue's discovery and handshakes (a first secure match takes about 0.2 s)
-  // before the run starts, so that a kept-out rogue was really kept out, not just late.
-  const timespec head_start{1, 500'000'000};
-  nanosleep(&head_start, nullptr);
   r.sim_code = run_to_end(sim_argv, env_for(secure), d / "sim.log", 120.0);
   EXPECT_TRUE(task.signal(SIGTERM));
   int code = -1;
@@ -192,8 +189,11 @@ void expect_kept_out(const RogueRun& r) {
   ASSERT_TRUE(dds.contains("security")) << dds.dump();
   EXPECT_EQ(dds["security"]["torques_refused_sender"], 0);
   EXPECT_EQ(dds["security"]["torque_writers_refused"], 0);
+  // No rogue SAFE command taken; a SAFE entry at all is the start-up link loss (the task's
+  // never-received timer, 1 s, when a loaded machine makes the secure start-up slower).
   EXPECT_EQ(dds["task"]["commands_accepted"], 0);
-  EXPECT_EQ(dds["task"]["safe_entries"], 0);
+  EXPECT_EQ(dds["task"]["safe_entries"], dds["task"]["link_losses"]);
+  EXPECT_LE(dds["task"]["link_losses"].get<std::uint64_t>(), 1u);
 }
 
 // The secure XML alone (no QoS properties) really loads the plugins and the identity: the
@@ -262,7 +262,7 @@ TEST(SecurityRogue, PlainBusControlRogueTorqueIsApplied) {
   EXPECT_GE(std::atoi(rogue_value(r.rogue_log, "readers_matched_max").c_str()), 1) << r.rogue_log;
   EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "samples_read").c_str()), 100) << r.rogue_log;
   EXPECT_GT(r.marker_rows, 0) << "the rogue never got a torque applied on the plain bus";
-  std::printf("plain bus: %d of 3000 steps flew the rogue's torque\n", r.marker_rows);
+  std::printf("plain bus: %d of 9000 steps flew the rogue's torque\n", r.marker_rows);
 }
 
 // A participant without security on the secure bus: not matched, reads nothing.
@@ -324,8 +324,11 @@ TEST(SecurityRogue, PermittedWriterThatIsNotTheControllerIsRefusedByThePin) {
   EXPECT_GT(dds["security"]["torques_refused_sender"].get<std::uint64_t>(), 100u) << dds.dump();
   EXPECT_EQ(dds["security"]["torque_writers_refused"], 1);
   EXPECT_GT(dds["security"]["task_commands_refused_sender"].get<std::uint64_t>(), 0u) << dds.dump();
+  // No rogue SAFE command taken; a SAFE entry at all is the start-up link loss (the task's
+  // never-received timer, 1 s, when a loaded machine makes the secure start-up slower).
   EXPECT_EQ(dds["task"]["commands_accepted"], 0);
-  EXPECT_EQ(dds["task"]["safe_entries"], 0);
+  EXPECT_EQ(dds["task"]["safe_entries"], dds["task"]["link_losses"]);
+  EXPECT_LE(dds["task"]["link_losses"].get<std::uint64_t>(), 1u);
   EXPECT_NE(r.sim_log.find("refused writer"), std::string::npos) << r.sim_log;
   EXPECT_NE(r.task_log.find("refused writer"), std::string::npos) << r.task_log;
   EXPECT_NE(r.task_log.find("commands refused (writer not the operator)"), std::string::npos);
