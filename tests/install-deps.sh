@@ -9,6 +9,7 @@ packages=(
   libboost-dev                  # odeint (simulator)
   libgtest-dev libgmock-dev     # tests
   libbenchmark-dev valgrind     # benchmarks, instruction counts
+  coinor-libipopt-dev           # benchmarks: the numerical terminal-reorientation peer (IPOPT)
   libtomlplusplus-dev libcli11-dev libgeographiclib-dev liberfa-dev gnuplot-nox  # simulator
   nlohmann-json3-dev            # simulator (summary.json)
   cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)

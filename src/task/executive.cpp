@@ -2,6 +2,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <malloc.h>
+
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 
@@ -243,7 +246,22 @@ void Executive::maybe_publish_health(bool force) noexcept {
   }
 }
 
+namespace {
+// Bytes of heap in use in all malloc arenas (glibc mallinfo2): at the loop's start and end only.
+std::size_t heap_in_use_bytes() noexcept {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+void report_heap(std::size_t after_init) noexcept {
+  std::fprintf(stderr,
+               "acs_task: heap in use (mallinfo2, all threads): after init %zu bytes, at exit "
+               "%zu bytes\n",
+               after_init, heap_in_use_bytes());
+}
+}  // namespace
+
 int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
+  heap_after_init_bytes_ = heap_in_use_bytes();
   const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.executive.rate_hz));
   std::int64_t next = now_ns() + period;
   while (!stop.load(std::memory_order_relaxed)) {
@@ -262,6 +280,7 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
     if (late > health_.max_wake_late_ns) {
       health_.max_wake_late_ns = late;
     }
+    lateness_.add(late);
     if (late >= period) {
       // Whole periods missed: count them and re-phase instead of running a burst.
       const std::int64_t missed = late / period;
@@ -295,10 +314,19 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
     next += period;
   }
   alloc_probe_stop();
+  std::fprintf(stderr,
+               "acs_task: wake-up lateness over %llu ticks: p50 %lld ns, p99 %lld ns, max %lld ns "
+               "(histogram, 1 us bins below 2 ms)\n",
+               static_cast<unsigned long long>(lateness_.count()),
+               static_cast<long long>(lateness_.quantile_ns(0.50)),
+               static_cast<long long>(lateness_.quantile_ns(0.99)),
+               static_cast<long long>(lateness_.max_ns()));
+  report_heap(heap_after_init_bytes_);
   return 0;
 }
 
 int Executive::run_lockstep(const std::atomic<bool>& stop) noexcept {
+  heap_after_init_bytes_ = heap_in_use_bytes();
   while (!stop.load(std::memory_order_relaxed)) {
     const bool got = io_->wait_for_data(100'000'000LL);
     if (!got && health_.cycles != cycles_at_last_health_) {
@@ -317,6 +345,7 @@ int Executive::run_lockstep(const std::atomic<bool>& stop) noexcept {
     maybe_publish_health(false);
   }
   alloc_probe_stop();
+  report_heap(heap_after_init_bytes_);
   return 0;
 }
 

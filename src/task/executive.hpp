@@ -19,6 +19,7 @@
 #include "task/dds_io.hpp"
 #include "task/health.hpp"
 #include "task/health_publisher.hpp"
+#include "task/lateness_histogram.hpp"
 #include "task/sample_gate.hpp"
 
 namespace acs::task {
@@ -47,6 +48,9 @@ class Executive {
   void shutdown() noexcept;
 
   const TaskHealth& health() const noexcept { return health_; }
+  // Wake-up lateness of the realtime loop (every tick); printed with its p50/p99/max and the
+  // heap in use at the end of run_realtime() (benchmarks: tests/bench/run.sh).
+  const LatenessHistogram& wake_lateness() const noexcept { return lateness_; }
   const Controller& controller() const noexcept { return controller_; }
 
   // Allocation probe hooks (tests): called on the control thread after `warmup` cycles and
@@ -78,6 +82,8 @@ class Executive {
   std::int64_t last_health_ns_ = 0;
   std::int64_t last_sample_t_ns_ = 0;
   std::uint64_t cycles_at_last_health_ = 0;
+  LatenessHistogram lateness_{};
+  std::size_t heap_after_init_bytes_ = 0;  // mallinfo2 as the loop starts
   std::uint64_t probe_warmup_ = 0;
   bool probe_started_ = false;
   bool lost_announced_ = false;

@@ -42,6 +42,21 @@ void BM_StepStabilizeGroundStation(benchmark::State& state) {
 }
 BENCHMARK(BM_StepStabilizeGroundStation);
 
+// The traditional peer (issue 6): the same step with the Lyapunov law on Euler's equations.
+void BM_StepStabilizeGroundStationLyapunov(benchmark::State& state) {
+  acs::Controller c;
+  acs::ControllerParams p = acs::bench::example1_params();
+  p.law = acs::StabilizationLaw::kLyapunov;
+  (void)c.configure(p);
+  acs::ControllerOutputs out;
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.step(at(i++), out));
+    benchmark::DoNotOptimize(out.torque_B_Nm.data());
+  }
+}
+BENCHMARK(BM_StepStabilizeGroundStationLyapunov);
+
 void BM_StepReorient(benchmark::State& state) {
   acs::Controller c;
   (void)c.configure(acs::bench::example1_params());

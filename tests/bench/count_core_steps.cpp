@@ -1,7 +1,8 @@
 // Runs a fixed number of Controller::step calls for callgrind:
 //   valgrind --tool=callgrind --toggle-collect='acs::Controller::step*' \
 //     build/tests/bench/count_core_steps stabilize 10000
-// instructions/step = Ir collected / steps. Modes: stabilize, reorient, plan.
+// instructions/step = Ir collected / steps. Modes: stabilize, reorient, plan, and
+// lyapunov (STABILIZE with the traditional peer law, StabilizationLaw::kLyapunov).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,7 +12,7 @@
 
 int main(int argc, char** argv) {
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s stabilize|reorient|plan N\n", argv[0]);
+    std::fprintf(stderr, "usage: %s stabilize|lyapunov|reorient|plan N\n", argv[0]);
     return 2;
   }
   const long n = std::strtol(argv[2], nullptr, 10);
@@ -29,12 +30,20 @@ int main(int argc, char** argv) {
     }
   } else {
     const bool reorient = std::strcmp(argv[1], "reorient") == 0;
-    if (!reorient && std::strcmp(argv[1], "stabilize") != 0) {
+    const bool lyapunov = std::strcmp(argv[1], "lyapunov") == 0;
+    if (!reorient && !lyapunov && std::strcmp(argv[1], "stabilize") != 0) {
       std::fprintf(stderr, "unknown mode '%s'\n", argv[1]);
       return 2;
     }
     acs::Controller c;
-    (void)c.configure(acs::bench::example1_params());
+    acs::ControllerParams params = acs::bench::example1_params();
+    if (lyapunov) {
+      params.law = acs::StabilizationLaw::kLyapunov;
+    }
+    if (c.configure(params).status != acs::Status::kOk) {
+      std::fprintf(stderr, "configure failed\n");
+      return 1;
+    }
     acs::ControllerOutputs out;
     std::int64_t i = 0;
     (void)c.step(acs::bench::sample(i++), out);

@@ -50,6 +50,10 @@ if(ACS_BUILD_SIM)
   target_compile_definitions(test_lyapunov_peer PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# --- task: the wake-up lateness histogram (header only) ---
+acs_add_gtest(test_lateness_histogram SOURCES test_lateness_histogram.cpp)
+target_include_directories(test_lateness_histogram PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
 # --- regressions for what the fuzzers found (tests/fuzz) ---
 if(ACS_BUILD_SIM)
   acs_add_gtest(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp
