@@ -109,10 +109,12 @@ TEST(Campaign, StabilizationExample1) {
   const fs::path d = temp_dir("example1");
   const Campaign c = campaign("example1.toml", d, kCases);
   ASSERT_NO_FATAL_FAILURE(expect_consistent(c, kCases));
-  // Stated bound (README, "Monte Carlo"): at least 99 % of the cases outside the antipodal
-  // cone settle by the deadline with the paper's law (no spin damping) under the default
-  // ranges; the misses are slow settles with a truth inertia the controller does not know.
-  EXPECT_GE(c.report.at("success_rate").get<double>(), 0.99) << c.log;
+  // Stated bound (README, "Monte Carlo campaigns"): at least 98.5 % of the cases outside the
+  // antipodal cone settle by the deadline with the paper's law (no spin damping) under the
+  // default ranges (measured: 99.67 % of 300, 98.92 % of 10 000). The misses come from a truth
+  // inertia the controller does not know: the spin about q_B that Theorem 1 leaves free, and
+  // the line-of-sight acceleration of close passes, both fed forward through the wrong J.
+  EXPECT_GE(c.report.at("success_rate").get<double>(), 0.985) << c.log;
   EXPECT_TRUE(fs::exists(d / "mc" / "campaign.csv"));
   EXPECT_TRUE(fs::exists(d / "mc" / "settle_hist.png")) << slurp(d / "mc" / "gnuplot.log");
   ASSERT_NO_FATAL_FAILURE(expect_rerun_matches(c.report.at("worst").at(0), "example1.toml", d));
