@@ -231,6 +231,7 @@ void Executive::publish_health() noexcept {
   health_pub_.submit(h);
   last_health_ns_ = now_ns();
   cycles_at_last_health_ = health_.cycles;
+  received_at_last_health_ = health_.samples_received;
 }
 
 void Executive::maybe_publish_health(bool force) noexcept {
@@ -329,7 +330,8 @@ int Executive::run_lockstep(const std::atomic<bool>& stop) noexcept {
   heap_after_init_bytes_ = heap_in_use_bytes();
   while (!stop.load(std::memory_order_relaxed)) {
     const bool got = io_->wait_for_data(100'000'000LL);
-    if (!got && health_.cycles != cycles_at_last_health_) {
+    if (!got && (health_.cycles != cycles_at_last_health_ ||
+                 health_.samples_received != received_at_last_health_)) {
       publish_health();  // the simulator paused or finished: report the final counts now
     }
     handle_commands();

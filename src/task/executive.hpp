@@ -82,6 +82,7 @@ class Executive {
   std::int64_t last_health_ns_ = 0;
   std::int64_t last_sample_t_ns_ = 0;
   std::uint64_t cycles_at_last_health_ = 0;
+  std::uint64_t received_at_last_health_ = 0;  // refused samples change no cycle count
   LatenessHistogram lateness_{};
   std::size_t heap_after_init_bytes_ = 0;  // mallinfo2 as the loop starts
   std::uint64_t probe_warmup_ = 0;
