@@ -2,7 +2,8 @@
 # The one benchmark command (issue 6; README "Performance"): builds in Release and measures,
 # in one run, the flight core, the simulator, the loopback, real time and memory, beside the
 # traditional peers (the Lyapunov law on Euler's equations, the IPOPT terminal reorientation).
-#   tests/bench/run.sh            (BUILD_DIR, default build-bench/; about 4 min after the build)
+#   tests/bench/run.sh     BUILD_DIR (default build-bench/), RT_SECONDS (30), RT_PRIORITY (0)
+# About 2 min of measurements after the build (7 min from a fresh build on 2 cores).
 # Writes $BUILD_DIR/bench/results.json and prints one table. Not part of ctest (a benchmark).
 # DDS only on 127.0.0.1 (config/cyclonedds-loopback.xml), domains 150..199.
 set -euo pipefail
@@ -75,8 +76,13 @@ DOMAIN_BASE=$base "$root/tests/bench/loopback_bench.sh" "$bin" 1500 "$raw/loopba
   >"$raw/loopback.txt"
 
 # --- real time: wake-up lateness at 100 Hz, unloaded and with the other core busy ---
-sed -e 's/^rate_hz = 10.0 .*/rate_hz = 100.0/' config/acs.toml >"$raw/acs-100hz.toml"
+# RT_PRIORITY (default 0, the shipped configuration: normal scheduling) sets
+# [executive] realtime_priority, e.g. RT_PRIORITY=80 for SCHED_FIFO where permitted.
+sed -e 's/^rate_hz = 10.0 .*/rate_hz = 100.0/' \
+  -e "s/^realtime_priority = 0 .*/realtime_priority = ${RT_PRIORITY:-0}/" config/acs.toml \
+  >"$raw/acs-100hz.toml"
 grep -q '^rate_hz = 100.0' "$raw/acs-100hz.toml"
+grep -q "^realtime_priority = ${RT_PRIORITY:-0}\$" "$raw/acs-100hz.toml"
 sed -e "s|^controller_config = .*|controller_config = \"$raw/acs-100hz.toml\"|" \
   -e 's/^name = .*/name = "example1-100hz"/' config/scenarios/example1.toml >"$raw/example1-100hz.toml"
 pin_task=() pin_other=()
@@ -151,11 +157,12 @@ for key, bm, mode, calls in [("step_stabilize", "BM_StepStabilizeGroundStation",
 res["core"] = core
 plan_ns, _ = gb("bench_reorientation.json", "BM_AnalyticPlanBuild")
 ip_ns, ipb = gb("bench_reorientation.json", "BM_IpoptSolveWarm/100/iterations:5/manual_time")
-ipc_ns, _ = gb("bench_reorientation.json", "BM_IpoptSolveCold/100/iterations:5/manual_time")
+ipc_ns, ipcb = gb("bench_reorientation.json", "BM_IpoptSolveCold/100/iterations:5/manual_time")
 ipo = J("ipopt.json")
 res["reorientation"] = {"analytic_plan_ns": plan_ns, "ipopt_warm_ns": ip_ns, "ipopt_cold_ns": ipc_ns,
                         "speedup_warm": ip_ns / plan_ns, "speedup_cold": ipc_ns / plan_ns,
-                        "ipopt_iterations_warm": ipb.get("ipopt_iterations"), "ipopt": ipo,
+                        "ipopt_iterations_warm": ipb.get("ipopt_iterations"),
+                        "ipopt_iterations_cold": ipcb.get("ipopt_iterations"), "ipopt": ipo,
                         "analytic_energy": ipo["analytic_energy"], "optimal_energy": ipo["numerical_energy_replay"],
                         "analytic_extra_energy_pct": 100.0 * (ipo["energy_ratio_analytic_over_numerical"] - 1.0)}
 speeds = [J(f"sim{i}/summary.json")["sim_speed"] for i in (1, 2, 3)]
