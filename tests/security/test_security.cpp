@@ -211,19 +211,19 @@ TEST(SecurityProfile, SecureXmlLoadsThePluginsAndTheIdentity) {
       << read_file((d / "plain.log").string());
 }
 
-// Example 1 through both programs on the secure and on the plain bus: the same telemetry to
-// the last bit; the round trips of both are printed (README "DDS Security").
-TEST(SecurityLoopback, Example1SecureEqualsPlain) {
-  const fs::path d = fresh_dir("security_example1");
-  const std::string scenario = kSource + "/config/scenarios/example1.toml";
-  double p50[2] = {0, 0};
-  double p99[2] = {0, 0};
+// A scenario through both programs on the plain and on the secure bus (domains dom_plain,
+// dom_secure): the same telemetry to the last bit. Returns the summaries (plain, secure).
+void secure_equals_plain(const std::string& name, const std::string& scenario,
+                         const std::string& config, const char* dom_plain, const char* dom_secure,
+                         json out[2]) {
+  const fs::path d = fresh_dir(name);
   for (int secure = 0; secure < 2; ++secure) {
     const std::string tag = secure != 0 ? "secure" : "plain";
-    const std::string dom = secure != 0 ? "11" : "12";
-    std::vector<std::string> task_argv = {ACS_TASK_EXE, "--config", kSource + "/config/acs.toml",
+    const std::string dom = secure != 0 ? dom_secure : dom_plain;
+    std::vector<std::string> task_argv = {ACS_TASK_EXE, "--config", kSource + "/config/" + config,
                                           "--lockstep", "--domain", dom};
-    std::vector<std::string> sim_argv = {ACS_SIM_EXE, "--scenario", scenario, "--out",
+    std::vector<std::string> sim_argv = {ACS_SIM_EXE, "--scenario",
+                                         kSource + "/config/scenarios/" + scenario, "--out",
                                          (d / tag).string(), "--no-plots", "--quiet",
                                          "--controller", "dds-lockstep", "--domain", dom};
     if (secure != 0) {
@@ -238,19 +238,44 @@ TEST(SecurityLoopback, Example1SecureEqualsPlain) {
     int code = -1;
     ASSERT_TRUE(task.wait(10.0, code));
     EXPECT_EQ(code, 0);
-    const json s = summary(d / tag);
-    EXPECT_EQ(s["dds"]["reply_timeouts"], 0);
-    EXPECT_EQ(s["dds"]["replies"], 15001);
-    EXPECT_EQ(s["dds"].contains("security"), secure != 0);
-    p50[secure] = s["dds"]["round_trip_p50_s"].get<double>();
-    p99[secure] = s["dds"]["round_trip_p99_s"].get<double>();
+    out[secure] = summary(d / tag);
+    EXPECT_EQ(out[secure]["dds"]["reply_timeouts"], 0);
+    EXPECT_EQ(out[secure]["dds"]["replies"], out[secure]["dds"]["samples_sent"]);
+    EXPECT_EQ(out[secure]["dds"].contains("security"), secure != 0);
   }
   const std::string a = read_file((d / "plain" / "telemetry.csv").string());
   const std::string b = read_file((d / "secure" / "telemetry.csv").string());
   EXPECT_GT(a.size(), 100000u);
   EXPECT_TRUE(a == b) << "secure telemetry differs from plain";
+}
+
+// Example 1: the same result on the secure bus; the round trips of both are printed (README
+// "DDS Security").
+TEST(SecurityLoopback, Example1SecureEqualsPlain) {
+  json s[2];
+  secure_equals_plain("security_example1", "example1.toml", "acs.toml", "12", "11", s);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_EQ(s[1]["dds"]["replies"], 15001);
+  const double p50[2] = {s[0]["dds"]["round_trip_p50_s"].get<double>(),
+                         s[1]["dds"]["round_trip_p50_s"].get<double>()};
+  const double p99[2] = {s[0]["dds"]["round_trip_p99_s"].get<double>(),
+                         s[1]["dds"]["round_trip_p99_s"].get<double>()};
   std::printf("round trip p50 / p99: plain %.1f / %.1f us, secure %.1f / %.1f us (+%.1f us p50)\n",
               p50[0] * 1e6, p99[0] * 1e6, p50[1] * 1e6, p99[1] * 1e6, (p50[1] - p50[0]) * 1e6);
+}
+
+// Example 2 commands a REORIENT: on the secure bus it goes out from the operator participant
+// (the simulator's child process), passes the task's pin, is acknowledged, and the run is
+// the plain one to the bit.
+TEST(SecurityLoopback, Example2OperatorCommandSecureEqualsPlain) {
+  json s[2];
+  secure_equals_plain("security_example2", "example2.toml", "acs-example2.toml", "21", "20", s);
+  ASSERT_FALSE(HasFatalFailure());
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(s[i]["dds"]["task"]["commands_accepted"], 1) << i;
+    EXPECT_EQ(s[i]["dds"]["task"]["commands_rejected"], 0) << i;
+  }
+  EXPECT_EQ(s[1]["dds"]["security"]["task_commands_refused_sender"], 0);
 }
 
 // Control: on the plain bus the same rogue does get its torque applied (so the rogue tests
