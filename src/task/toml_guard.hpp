@@ -29,15 +29,12 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
   enum class State : std::uint8_t { kNormal, kComment, kBasic, kLiteral, kMlBasic, kMlLiteral };
   State st = State::kNormal;
   bool after_line_backslash = false;  // in kMlBasic: after '\' and only whitespace since
-  // The last character in kNormal other than space and tab ('\n' at a line start): a quote
-  // opens a string only where TOML allows one (a key at a line start or after '.', '[', '{'
-  // or ',', a value after '=', '[' or ','). Elsewhere toml++ does not read a string and may
-  // test the characters after the quote for whitespace, so they stay in kNormal.
-  char prev = '\n';
-  // After '.', a quote is a quoted key only in a key: not after '=' on the line nor inside an
-  // array (there `0.'...` is a malformed float whose rest toml++ reads as one token).
-  bool eq_on_line = false;
-  std::uint32_t array_depth = 0;
+  // A quote opens a string only at the start of a token. On a malformed value toml++ reads
+  // the rest of the token (up to whitespace, ']', '}', ',' or '#') testing every character
+  // for whitespace, quotes and all ("+x'é", "1='é"), so a quote inside a token opens
+  // nothing here. '[', '{' and '=' keep the state ("= [\"é\"]" is a string, "a=\"é\"" is
+  // refused: conservative).
+  bool token_start = true;
   std::uint32_t line = 1;
   std::uint32_t column = 0;
   const std::size_t n = text.size();
@@ -67,8 +64,7 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
         st = State::kNormal;  // toml++ ends (or refuses) these at the line break
       }
       if (st == State::kNormal) {
-        prev = '\n';
-        eq_on_line = false;
+        token_start = true;
       }
       continue;
     }
@@ -78,24 +74,11 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
         if (non_ascii) {
           return refuse();
         }
-        if (c == ' ' || c == '\t') {
-          break;
-        }
-        if (c == '#') {
+        if (c == ' ' || c == '\t' || c == '\r' || c == ']' || c == '}' || c == ',') {
+          token_start = true;
+        } else if (c == '#') {
           st = State::kComment;
-        } else if (c == '=') {
-          eq_on_line = true;
-        } else if (c == '[') {
-          if (prev == '=' || prev == ',' || (prev == '[' && array_depth > 0)) {
-            ++array_depth;  // an array, not a [table] header
-          }
-        } else if (c == ']') {
-          if (array_depth > 0) {
-            --array_depth;
-          }
-        } else if ((c == '"' || c == '\'') &&
-                   (prev == '\n' || prev == '=' || prev == '[' || prev == '{' || prev == ',' ||
-                    (prev == '.' && !eq_on_line && array_depth == 0))) {
+        } else if ((c == '"' || c == '\'') && token_start) {
           const bool multi = run_of(i, static_cast<char>(c)) >= 3;
           st = c == '"' ? (multi ? State::kMlBasic : State::kBasic)
                         : (multi ? State::kMlLiteral : State::kLiteral);
@@ -103,8 +86,10 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
             i += 2;
             column += 2;
           }
+          token_start = false;  // what follows the closing quote continues the token
+        } else if (c != '[' && c != '{' && c != '=') {
+          token_start = false;
         }
-        prev = static_cast<char>(c);
         break;
       case State::kComment:
         break;

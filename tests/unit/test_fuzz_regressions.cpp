@@ -124,7 +124,8 @@ TEST(FuzzRegression, TomlGuardRefusesNonAsciiWhereTomlppWouldReachUnreachable) {
       {"\xbb\xb7#", false, 1, 1},                       // a stray continuation byte
       {"a =+\"\"\"\xc2\xb0\"\n", false, 1, 8},          // a quote that opens no string
       {"a = 0.'''\xc2\xb0'''\n", false, 1, 10},          // a malformed float, not a key
-      {"a.\"\xc3\xa9\" = 1\n", true, 0, 0},               // a dotted quoted key
+      {"a = 1='\xc3\xa9'\n", false, 1, 8},                // a quote inside a token
+      {"a.\"\xc3\xa9\" = 1\n", false, 1, 4},              // inside a token: conservative
       {"# \xce\x9b comment\n", true, 0, 0},             // comments and strings may hold any
       {"a = 1 # \xc3\xa9\n", true, 0, 0},
       {"a = \"\xc3\xa9 \\\" \xc3\xa9\"\n", true, 0, 0},
@@ -171,7 +172,7 @@ TEST(FuzzRegression, TaskConfigReportsNonAsciiOutsideStringsWithItsPosition) {
 TEST(FuzzRegression, ErrorMessagesStayOnOneLine) {
   // toml++ quotes the offending text (a line break included) and a quoted key may hold an
   // escaped line break: both used to split the one-line "file:line:column: key: reason".
-  for (const std::string text : {std::string("a = fals\n"), std::string("\"a\\nb\" = 1\n")}) {
+  for (const std::string& text : {std::string("a = fals\n"), std::string("\"a\\nb\" = 1\n")}) {
     acs::task::TaskConfig cfg;
     acs::task::ConfigError err;
     ASSERT_FALSE(acs::task::parse_task_config(
