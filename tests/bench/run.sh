@@ -3,7 +3,8 @@
 # in one run, the flight core, the simulator, the loopback, real time and memory, beside the
 # traditional peers (the Lyapunov law on Euler's equations, the IPOPT terminal reorientation).
 #   tests/bench/run.sh     BUILD_DIR (default build-bench/), RT_SECONDS (30), RT_PRIORITY (0)
-# About 2 min of measurements after the build (7 min from a fresh build on 2 cores).
+# About 2 min of measurements after the build (measured: 135 s, and 485 s for a fresh build on
+# the shared 2-core machine; 10 min 23 s in all).
 # Writes $BUILD_DIR/bench/results.json and prints one table. Not part of ctest (a benchmark).
 # DDS only on 127.0.0.1 (config/cyclonedds-loopback.xml), domains 150..199.
 set -euo pipefail
