@@ -69,8 +69,9 @@ struct CubicSegment {
   // (67), (72), (73) at time t_s (clamped to the segment).
   void evaluate(double t_s, Vec3& x, Vec3& x_dot, Vec3& tau) const noexcept;
   // min over the segment of ‖x(t)‖ and where it occurs; NaN when ‖x‖ is not finite somewhere
-  // on it (overflow).
-  void min_norm(double& delta_min, double& t_at_min_s) const noexcept;
+  // on it (overflow). Every stretch between the coarse samples that could dip below
+  // certify_below (by a bound on ‖ẋ‖) is searched as well.
+  void min_norm(double& delta_min, double& t_at_min_s, double certify_below = 0.0) const noexcept;
 };
 
 class ReorientationPlan {
@@ -95,7 +96,7 @@ class ReorientationPlan {
   void clear() noexcept { n_segments_ = 0; }
 
  private:
-  void measure_delta() noexcept;
+  void measure_delta(double certify_below) noexcept;
 
   BoundaryConditions bc_{};
   std::array<CubicSegment, kMaxSegments> seg_{};

@@ -1,5 +1,6 @@
 #include "acs/reorientation.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -62,7 +63,8 @@ void CubicSegment::evaluate(double t_s, Vec3& x, Vec3& x_dot, Vec3& tau) const n
   x = x0 + x0_dot * s + c1 * (s * s * s / 6.0) - c2 * (s * s / 2.0);  // (73), corrected /6
 }
 
-void CubicSegment::min_norm(double& delta_min, double& t_at_min_s) const noexcept {
+void CubicSegment::min_norm(double& delta_min, double& t_at_min_s,
+                            double certify_below) const noexcept {
   Vec3 x;
   Vec3 xd;
   Vec3 tau;
@@ -73,47 +75,63 @@ void CubicSegment::min_norm(double& delta_min, double& t_at_min_s) const noexcep
     finite = finite && std::isfinite(n);
     return n;
   };
+  constexpr double kInvPhi = 0.6180339887498949;
+  // Golden-section search of [lo, hi] (‖x‖ is smooth); lowers best_val / s_min.
+  auto refine = [&](double lo, double hi, double& best_val, double& s_min) {
+    double a = hi - kInvPhi * (hi - lo);
+    double b = lo + kInvPhi * (hi - lo);
+    double fa = norm_at(a);
+    double fb = norm_at(b);
+    for (int k = 0; k < kRefineIterations; ++k) {
+      if (fa < fb) {
+        hi = b;
+        b = a;
+        fb = fa;
+        a = hi - kInvPhi * (hi - lo);
+        fa = norm_at(a);
+      } else {
+        lo = a;
+        a = b;
+        fa = fb;
+        b = lo + kInvPhi * (hi - lo);
+        fb = norm_at(b);
+      }
+    }
+    if (fa < best_val) {
+      best_val = fa;
+      s_min = a;
+    }
+    if (fb < best_val) {
+      best_val = fb;
+      s_min = b;
+    }
+  };
+  std::array<double, kCoarseSamples + 1> f{};
   int best = 0;
-  double best_val = norm_at(0.0);
   const double h = duration_s / kCoarseSamples;
-  for (int i = 1; i <= kCoarseSamples; ++i) {
-    const double v = norm_at(h * i);
-    if (v < best_val) {
-      best_val = v;
+  for (int i = 0; i <= kCoarseSamples; ++i) {
+    f[static_cast<std::size_t>(i)] = norm_at(h * i);
+    if (f[static_cast<std::size_t>(i)] < f[static_cast<std::size_t>(best)]) {
       best = i;
     }
   }
-  // Golden-section refinement in the bracket around the best sample (‖x‖ is smooth).
-  double lo = h * (best > 0 ? best - 1 : 0);
-  double hi = h * (best < kCoarseSamples ? best + 1 : kCoarseSamples);
-  constexpr double kInvPhi = 0.6180339887498949;
-  double a = hi - kInvPhi * (hi - lo);
-  double b = lo + kInvPhi * (hi - lo);
-  double fa = norm_at(a);
-  double fb = norm_at(b);
-  for (int k = 0; k < kRefineIterations; ++k) {
-    if (fa < fb) {
-      hi = b;
-      b = a;
-      fb = fa;
-      a = hi - kInvPhi * (hi - lo);
-      fa = norm_at(a);
-    } else {
-      lo = a;
-      a = b;
-      fa = fb;
-      b = lo + kInvPhi * (hi - lo);
-      fb = norm_at(b);
-    }
-  }
+  double best_val = f[static_cast<std::size_t>(best)];
   double s_min = h * best;
-  if (fa < best_val) {
-    best_val = fa;
-    s_min = a;
-  }
-  if (fb < best_val) {
-    best_val = fb;
-    s_min = b;
+  // Refinement in the bracket around the best sample.
+  refine(h * (best > 0 ? best - 1 : 0), h * (best < kCoarseSamples ? best + 1 : kCoarseSamples),
+         best_val, s_min);
+  // A dip narrower than the sample spacing can hide between two samples (x far from the
+  // origin at both, near it in between: large rates or long manoeuvres). ‖x‖ changes at most
+  // V = ‖ẋ0‖ + ‖c1‖ T²/2 + ‖c2‖ T per second, so an interval whose samples are both at least
+  // certify_below + V h/2 cannot go below certify_below; any other interval is searched too.
+  const double T = duration_s;
+  const double V = x0_dot.norm() + c1.norm() * (T * T / 2.0) + c2.norm() * T;
+  for (int i = 0; i < kCoarseSamples; ++i) {
+    const double lower = std::fmin(f[static_cast<std::size_t>(i)],
+                                   f[static_cast<std::size_t>(i + 1)]) - V * h / 2.0;
+    if (lower < certify_below && std::abs(i - best) > 1) {
+      refine(h * i, h * (i + 1), best_val, s_min);
+    }
   }
   // An overflow anywhere (huge durations or rates) makes the segment unusable: NaN, which no
   // limit accepts.
@@ -121,12 +139,12 @@ void CubicSegment::min_norm(double& delta_min, double& t_at_min_s) const noexcep
   t_at_min_s = t0_s + s_min;
 }
 
-void ReorientationPlan::measure_delta() noexcept {
+void ReorientationPlan::measure_delta(double certify_below) noexcept {
   delta_min_ = 1e300;
   for (std::uint8_t i = 0; i < n_segments_; ++i) {
     double d = 0.0;
     double t = 0.0;
-    seg_[i].min_norm(d, t);
+    seg_[i].min_norm(d, t, certify_below);
     if (std::isnan(d)) {
       delta_min_ = d;  // a segment that overflows: the plan is unusable
       t_delta_min_s_ = t;
@@ -166,7 +184,7 @@ Status ReorientationPlan::build(const BoundaryConditions& bc_in,
   const double delta_limit = lim.delta_min < kMinPlanDelta ? kMinPlanDelta : lim.delta_min;
   seg_[0] = CubicSegment::fit(bc.t0_s, T, bc.q_B_t0, bc.q_B_dot_t0, bc.q_B_t1, bc.q_B_dot_t1);
   n_segments_ = 1;
-  measure_delta();
+  measure_delta(delta_limit);
   if (std::isnan(delta_min_)) {
     n_segments_ = 0;
     return Status::kOutOfRange;  // x(t) overflows: T or the rates far beyond any manoeuvre
@@ -205,7 +223,7 @@ Status ReorientationPlan::build(const BoundaryConditions& bc_in,
   seg_[0] = CubicSegment::fit(bc.t0_s, 0.5 * T, q0, bc.q_B_dot_t0, q_via, q_via_dot);
   seg_[1] = CubicSegment::fit(t_via, 0.5 * T, q_via, q_via_dot, q1, bc.q_B_dot_t1);
   n_segments_ = 2;
-  measure_delta();
+  measure_delta(delta_limit);
   if (std::isnan(delta_min_)) {
     n_segments_ = 0;
     return Status::kOutOfRange;

@@ -7,7 +7,9 @@
 //    build() now applies at least kMinPlanDelta.
 //    And with a huge t1 − t0 (validate() bounds max_duration_s by finiteness only) or huge
 //    rates x(t) overflows to NaN inside the manoeuvre while build() returned kOk: it now
-//    refuses with kOutOfRange.
+//    refuses with kOutOfRange. And a dip of ‖x‖ narrower than the coarse samples (long
+//    manoeuvres, large rates) went unseen: min_norm now also searches every stretch between
+//    samples that a bound on ‖ẋ‖ cannot keep above the limit.
 // 2. fuzz_scenario_loader / fuzz_task_config: toml++ 3.3.0 reaches __builtin_unreachable
 //    (undefined behaviour) for most non-ASCII code points outside strings and comments
 //    (`rate_hz = 10°`) and after a line-ending backslash; both loaders refuse such text
@@ -16,6 +18,7 @@
 //    text, line breaks included; quoted keys may hold escaped control characters).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -96,6 +99,37 @@ TEST(FuzzRegression, OverflowingPlanIsRefused) {
   bc.q_B_dot_t0 = Vec3(0.0, 1e300, 0.0);
   EXPECT_EQ(plan.build(bc, lim), Status::kOutOfRange);
   EXPECT_FALSE(plan.valid());
+}
+
+TEST(FuzzRegression, NarrowDipBetweenCoarseSamplesIsFound) {
+  // Antipodal ends with small rates over a very long manoeuvre: x(t) makes a loop far from
+  // the unit sphere and comes back past the origin in a dip narrower than the 128 coarse
+  // samples; min_norm missed it and build() accepted a plan whose ‖x‖ goes below delta_min.
+  PlannerLimits lim;
+  lim.max_duration_s = 8.2454865166262633e+136;
+  BoundaryConditions bc;
+  bc.t0_s = 750743.41181676683;
+  bc.t1_s = 791725590091.54919;
+  bc.q_B_t0 = Vec3(0.89603810820672247, 0.31393925259619726, 0.31393925259619726);
+  bc.q_B_t1 = -bc.q_B_t0;
+  bc.q_B_dot_t0 = Vec3(1.1154129439220554e-07, -1.5917928323329971e-07, -1.5917928323329971e-07);
+  bc.q_B_dot_t1 = bc.q_B_dot_t0;
+  ReorientationPlan plan;
+  const Status st = plan.build(bc, lim);
+  if (st != Status::kOk && st != Status::kPlanRepaired) {
+    SUCCEED() << "refused: " << acs::to_string(st);
+    return;
+  }
+  double lowest = 1e300;
+  constexpr int kN = 1000000;
+  for (int k = 0; k <= kN; ++k) {
+    PlanPoint p;
+    const double t = plan.t0_s() + (plan.t1_s() - plan.t0_s()) * k / kN;
+    ASSERT_EQ(plan.evaluate(t, p), Status::kOk);
+    lowest = std::min(lowest, p.delta);
+  }
+  EXPECT_GE(lowest, lim.delta_min * (1.0 - 1e-9));
+  EXPECT_GE(lowest, plan.delta_min() * (1.0 - 1e-6));  // the reported minimum is the true one
 }
 
 TEST(FuzzRegression, NanDeltaMinStillRefusesEveryPlan) {
