@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the project needs, only those missing (apt-get; sudo when
-# not root). Usage: tests/install-deps.sh   (the cross-compilation set: toolchains/setup.sh)
+# not root). Usage: tests/install-deps.sh [PACKAGE...]   (no argument: the project's set
+# below; with arguments: those packages instead, e.g. tests/fuzz/install-deps.sh's clang set;
+# the cross-compilation set: toolchains/setup.sh)
 set -euo pipefail
 
 packages=(
@@ -15,6 +17,10 @@ packages=(
   cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)
   openssl libssl-dev            # DDS Security profile: test PKI (openssl CLI), checks (libcrypto)
 )
+
+if [ $# -gt 0 ]; then
+  packages=("$@")
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -25,7 +25,8 @@ foreach(_mc IN ITEMS "test_campaign;300;scenario" "test_campaign_long;10000;long
   list(GET _mc 0 _name)
   list(GET _mc 1 _cases)
   list(GET _mc 2 _label)
-  acs_add_gtest(${_name} SOURCES test_campaign.cpp LIBS nlohmann_json::nlohmann_json LABELS ${_label})
+  acs_add_gtest(${_name} SOURCES test_campaign.cpp ../support/process.cpp
+    LIBS nlohmann_json::nlohmann_json LABELS ${_label})
   target_compile_definitions(${_name} PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ACS_CAMPAIGN_CASES=${_cases})
   add_dependencies(${_name} acs_sim)

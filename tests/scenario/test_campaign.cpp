@@ -2,9 +2,7 @@
 // consistent, the success rate meets its stated bound, and any case (the worst) reruns alone
 // from its seed to the same result. ACS_CAMPAIGN_CASES sets the size: a few hundred in the
 // default run, 10 000 under the ctest label "long".
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -15,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -24,12 +24,7 @@ const std::string kExe = ACS_SIM_EXE;
 const std::string kSource = ACS_SOURCE_DIR;
 constexpr unsigned long long kCases = ACS_CAMPAIGN_CASES;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string slurp(const fs::path& p) { return acs::test::read_file(p.string()); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("acs_campaign." + std::to_string(::getpid())) / name;
@@ -39,23 +34,14 @@ fs::path temp_dir(const std::string& name) {
 }
 
 int run(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fo = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fo, STDOUT_FILENO);
-    ::dup2(fo, STDERR_FILENO);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kExe.c_str()));
-    for (const std::string& a : args) {
-      argv.push_back(const_cast<char*>(a.c_str()));
-    }
-    argv.push_back(nullptr);
-    ::execv(kExe.c_str(), argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::vector<std::string> argv = {kExe};
+  argv.insert(argv.end(), args.begin(), args.end());
+  fs::remove(log);
+  acs::test::ChildProcess p;
+  EXPECT_TRUE(p.start(argv, {}, log.string()));
+  int code = -1;
+  EXPECT_TRUE(p.wait(3600.0, code)) << "acs_sim did not finish";
+  return code;
 }
 
 struct Campaign {
