@@ -31,8 +31,13 @@ option(ACS_BUILD_TARGET_TESTS "Build the target test vectors (tests/target)" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer for every target (host builds; see README).
 option(ACS_SANITIZE "Build with -fsanitize=address,undefined (no recovery)" OFF)
 if(ACS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  # -fno-sanitize=vptr: the dynamic-type check needs RTTI in every translation unit, and the
+  # flight code is built with -fno-rtti. Header-only classes compiled on both sides (toml++'s
+  # nodes: the task's config loader and the host's scenario loader) then keep the vtable of a
+  # no-RTTI copy, which the check in a host translation unit reports as "invalid vptr".
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all)
 endif()
 
 # libFuzzer harnesses (tests/fuzz; clang only, configured by tests/fuzz/run.sh in build-fuzz/).

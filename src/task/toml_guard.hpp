@@ -35,6 +35,13 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
   // nothing here. '[', '{' and '=' keep the state ("= [\"é\"]" is a string, "a=\"é\"" is
   // refused: conservative).
   bool token_start = true;
+  // A quote this guard took for opening nothing may open a string for toml++ (a dotted key:
+  // "0.'#'" is the key 0.#), so what follows on that line may be inside or outside a string
+  // for toml++ whatever it is here: the rest of such a line gets no non-ASCII leniency (no
+  // quote opens a string, a '#' opens a strict comment). Found by
+  // tests/fuzz/fuzz_scenario_loader ("0.'#'\xC2\xB0").
+  bool unsure_quote = false;
+  bool strict_comment = false;
   std::uint32_t line = 1;
   std::uint32_t column = 0;
   const std::size_t n = text.size();
@@ -66,6 +73,8 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
       if (st == State::kNormal) {
         token_start = true;
       }
+      unsure_quote = false;
+      strict_comment = false;
       continue;
     }
     const bool non_ascii = c >= 0x80;
@@ -78,7 +87,8 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
           token_start = true;
         } else if (c == '#') {
           st = State::kComment;
-        } else if ((c == '"' || c == '\'') && token_start) {
+          strict_comment = unsure_quote;
+        } else if ((c == '"' || c == '\'') && token_start && !unsure_quote) {
           const bool multi = run_of(i, static_cast<char>(c)) >= 3;
           st = c == '"' ? (multi ? State::kMlBasic : State::kBasic)
                         : (multi ? State::kMlLiteral : State::kLiteral);
@@ -87,11 +97,19 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
             column += 2;
           }
           token_start = false;  // what follows the closing quote continues the token
-        } else if (c != '[' && c != '{' && c != '=') {
-          token_start = false;
+        } else {
+          if (c == '"' || c == '\'') {
+            unsure_quote = true;  // inside a token: opens nothing here, maybe a string there
+          }
+          if (c != '[' && c != '{' && c != '=') {
+            token_start = false;
+          }
         }
         break;
       case State::kComment:
+        if (non_ascii && strict_comment) {
+          return refuse();
+        }
         break;
       case State::kBasic:
         if (c == '\\' && i + 1 < n && static_cast<unsigned char>(text[i + 1]) < 0x80 &&

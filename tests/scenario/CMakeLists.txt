@@ -16,7 +16,7 @@ find_package(nlohmann_json 3.2 REQUIRED)
 acs_add_gtest(test_scenario_cli SOURCES test_scenario_cli.cpp
   LIBS nlohmann_json::nlohmann_json LABELS scenario)
 target_compile_definitions(test_scenario_cli PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ACS_SIM_EXE="$<TARGET_FILE:acs_sim>")
+  ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ACS_TEST_WITH_DDS=$<BOOL:${ACS_WITH_DDS}>)
 add_dependencies(test_scenario_cli acs_sim)
 
 # Monte Carlo campaigns (acs_sim --campaign): a few hundred cases by default, 10 000 under

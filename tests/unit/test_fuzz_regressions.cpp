@@ -160,6 +160,8 @@ TEST(FuzzRegression, TomlGuardRefusesNonAsciiWhereTomlppWouldReachUnreachable) {
       {"a = 0.'''\xc2\xb0'''\n", false, 1, 10},          // a malformed float, not a key
       {"a = 1='\xc3\xa9'\n", false, 1, 8},                // a quote inside a token
       {"a.\"\xc3\xa9\" = 1\n", false, 1, 4},              // inside a token: conservative
+      {"0.'#'\xc2\xb0ue_pimorque[>", false, 1, 6},     // a dotted key's quote: '#' no comment
+      {"0.'a \"'\xc3\xa9\n", false, 1, 8},              // ... nor a later quote a string
       {"# \xce\x9b comment\n", true, 0, 0},             // comments and strings may hold any
       {"a = 1 # \xc3\xa9\n", true, 0, 0},
       {"a = \"\xc3\xa9 \\\" \xc3\xa9\"\n", true, 0, 0},
