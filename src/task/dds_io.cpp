@@ -11,6 +11,17 @@ dds_duration_t seconds_to_duration(double s) noexcept {
   return static_cast<dds_duration_t>(s * 1e9);
 }
 
+const char* role_name(DdsIo::Role r) noexcept {
+  switch (r) {
+    case DdsIo::Role::kController: return "controller";
+    case DdsIo::Role::kPlant: return "plant";
+    case DdsIo::Role::kOperator: return "operator";
+  }
+  return "?";
+}
+
+}  // namespace
+
 // The dds.sec.* participant properties of one identity (the three standard plugins of
 // Cyclone DDS 0.10.2; the bare library names load without paths).
 void set_security_qos(dds_qos_t* qos, const SecurityProfile& p) noexcept {
@@ -35,17 +46,6 @@ void set_security_qos(dds_qos_t* qos, const SecurityProfile& p) noexcept {
   dds_qset_prop(qos, "dds.sec.access.governance", file(p.governance));
   dds_qset_prop(qos, "dds.sec.access.permissions", file(p.permissions));
 }
-
-const char* role_name(DdsIo::Role r) noexcept {
-  switch (r) {
-    case DdsIo::Role::kController: return "controller";
-    case DdsIo::Role::kPlant: return "plant";
-    case DdsIo::Role::kOperator: return "operator";
-  }
-  return "?";
-}
-
-}  // namespace
 
 void DdsIo::on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
   auto* self = static_cast<DdsIo*>(arg);

@@ -35,6 +35,11 @@
 
 namespace acs::task {
 
+// The dds.sec.* participant properties of one identity (the three standard plugins of
+// Cyclone DDS 0.10.2): what open() sets for a secure profile; tools and tests that build
+// their own participant use it too. Sets properties only, checks nothing.
+void set_security_qos(dds_qos_t* qos, const SecurityProfile& p) noexcept;
+
 class DdsIo {
  public:
   enum class Role : std::uint8_t { kController, kPlant, kOperator };

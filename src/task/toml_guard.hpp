@@ -54,6 +54,17 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
     where = TomlGuardError{line, column > 0 ? column : 1};  // 0: a stray continuation byte
     return false;
   };
+  // At a quote inside a multi-line string: a run of three or more is the closing delimiter,
+  // with up to two quotes of content before it.
+  auto close_multiline = [&](std::size_t& i, char q) {
+    const std::size_t k = run_of(i, q);
+    if (k >= 3) {
+      const std::size_t take = k > 5 ? 5 : k;
+      i += take - 1;
+      column += static_cast<std::uint32_t>(take - 1);
+      st = State::kNormal;
+    }
+  };
   std::size_t start = 0;
   if (n >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") {
     start = 3;  // a UTF-8 byte order mark, which toml++ skips
@@ -144,25 +155,12 @@ inline bool toml_text_is_safe(std::string_view text, TomlGuardError& where) noex
             ++column;
           }
         } else if (c == '"') {
-          const std::size_t k = run_of(i, '"');
-          if (k >= 3) {
-            // The closing delimiter, with up to two quotes of content before it.
-            const std::size_t take = k > 5 ? 5 : k;
-            i += take - 1;
-            column += static_cast<std::uint32_t>(take - 1);
-            st = State::kNormal;
-          }
+          close_multiline(i, '"');
         }
         break;
       case State::kMlLiteral:
         if (c == '\'') {
-          const std::size_t k = run_of(i, '\'');
-          if (k >= 3) {
-            const std::size_t take = k > 5 ? 5 : k;
-            i += take - 1;
-            column += static_cast<std::uint32_t>(take - 1);
-            st = State::kNormal;
-          }
+          close_multiline(i, '\'');
         }
         break;
     }

@@ -25,6 +25,7 @@
 
 #include "acs.h"
 #include "dds/dds.h"
+#include "task/dds_io.hpp"
 #include "task/security.hpp"
 
 namespace {
@@ -35,7 +36,6 @@ std::int64_t mono_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
 }
 
-std::string file_uri(const std::string& p) { return "file:" + p; }
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -82,21 +82,19 @@ int main(int argc, char** argv) {
   dds_qos_t* pqos = nullptr;
   if (!cert.empty()) {
     pqos = dds_create_qos();
-    dds_qset_prop(pqos, "dds.sec.auth.library.path", "dds_security_auth");
-    dds_qset_prop(pqos, "dds.sec.auth.library.init", "init_authentication");
-    dds_qset_prop(pqos, "dds.sec.auth.library.finalize", "finalize_authentication");
-    dds_qset_prop(pqos, "dds.sec.access.library.path", "dds_security_ac");
-    dds_qset_prop(pqos, "dds.sec.access.library.init", "init_access_control");
-    dds_qset_prop(pqos, "dds.sec.access.library.finalize", "finalize_access_control");
-    dds_qset_prop(pqos, "dds.sec.crypto.library.path", "dds_security_crypto");
-    dds_qset_prop(pqos, "dds.sec.crypto.library.init", "init_crypto");
-    dds_qset_prop(pqos, "dds.sec.crypto.library.finalize", "finalize_crypto");
-    dds_qset_prop(pqos, "dds.sec.auth.identity_ca", file_uri(ica).c_str());
-    dds_qset_prop(pqos, "dds.sec.auth.identity_certificate", file_uri(cert).c_str());
-    dds_qset_prop(pqos, "dds.sec.auth.private_key", file_uri(key).c_str());
-    dds_qset_prop(pqos, "dds.sec.access.permissions_ca", file_uri(pca).c_str());
-    dds_qset_prop(pqos, "dds.sec.access.governance", file_uri(gov).c_str());
-    dds_qset_prop(pqos, "dds.sec.access.permissions", file_uri(perm).c_str());
+    // The same properties the project's participants get, from paths given as they are: the
+    // rogue's files go unchecked (the middleware is what must refuse them).
+    acs::task::SecurityProfile prof;
+    auto copy = [](char* dst, const std::string& src) {
+      std::snprintf(dst, acs::task::SecurityProfile::kPathCapacity, "%s", src.c_str());
+    };
+    copy(prof.identity_ca, ica);
+    copy(prof.identity_cert, cert);
+    copy(prof.private_key, key);
+    copy(prof.permissions_ca, pca);
+    copy(prof.governance, gov);
+    copy(prof.permissions, perm);
+    acs::task::set_security_qos(pqos, prof);
   }
   const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(domain), pqos, nullptr);
   if (pqos != nullptr) {
