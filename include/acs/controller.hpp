@@ -135,6 +135,7 @@ struct ControllerCounters {
   std::uint64_t antipodal_escapes = 0;  // steps that used the escape target
   std::uint64_t nav_extrapolated = 0;   // steps that used an extrapolated navigation fix
   std::uint64_t torque_holds = 0;       // unusable steps that repeated the last torque
+  std::uint64_t stream_resumes = 0;     // manoeuvres decided again after resume_stream()
 };
 
 class Controller {
@@ -146,10 +147,14 @@ class Controller {
   // One control cycle.
   Status step(const ControllerInputs& in, ControllerOutputs& out) noexcept;
 
-  // Starts again from the configured initial mode with no history (sample time, streaks,
-  // plan, holds), keeping the parameters and the counters: for a sample source that has
-  // restarted its clock.
-  void restart() noexcept;
+  // The sample stream starts again (a new sensor writer, an explicit restart of the stream,
+  // or a resynchronization): its clock may start again. Forgets the sample time, the
+  // navigation fix, the torque hold and the escape latch; keeps the parameters, the
+  // counters and the operator's intent: the commanded mode (STANDBY and SAFE stay), the
+  // fault latch (left by the usual recovery rule). A REORIENT whose t1 is ahead on the new
+  // stream's clock is replanned at the next step from the state measured there; one whose
+  // t1 has passed holds q_B(t1).
+  void resume_stream() noexcept;
 
   // Commands (validated now; REORIENT is planned at the next step from the state measured
   // there, so t0 is that step's time). A rejected command changes nothing.
@@ -187,6 +192,7 @@ class Controller {
   };
 
   void reset_state() noexcept;
+  void apply_stream_resume(double t_s) noexcept;
   void sanitize(const ControllerInputs& in, Sanitized& s) noexcept;
   Status pointing_state(const Sanitized& s, VectorState& vs, double& range_m) const noexcept;
   Status start_plan(double t_s, const VectorState& vs) noexcept;
@@ -217,6 +223,7 @@ class Controller {
   Vec3 escape_goal_B_ = Vec3::Zero();
 
   bool reorient_pending_ = false;
+  bool resume_pending_ = false;         // resume_stream() with a plan: decide at next step
   double pending_t1_s_ = 0.0;
   Vec3 pending_q_B_t1_ = Vec3::UnitX();
   Vec3 pending_q_B_dot_t1_ = Vec3::Zero();

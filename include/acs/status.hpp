@@ -28,6 +28,8 @@ enum class Status : std::uint8_t {
   kAntipodalEscape,      // q_B near -e_B: an intermediate target drives it off the unstable point
   kSafeMode,             // the controller is in SAFE (rate damping or zero torque)
   kNotInitialized,       // step() called before a valid configure()
+  // Task (the executive's answer to a command it did not hand to the controller)
+  kRepeatedCommand,      // a ModeCommand whose counter is not above its writer's last one
 };
 
 // Static string, never null; "unknown" for a value outside the enum.

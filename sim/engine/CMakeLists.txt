@@ -9,5 +9,5 @@ add_library(acs_sim_engine STATIC
 add_library(acs::sim_engine ALIAS acs_sim_engine)
 target_include_directories(acs_sim_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(acs_sim_engine PUBLIC acs::plant acs::core PRIVATE ${ACS_GEOGRAPHICLIB})
+target_link_libraries(acs_sim_engine PUBLIC acs::plant acs::core acs::task_exec PRIVATE ${ACS_GEOGRAPHICLIB})
 target_compile_options(acs_sim_engine PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

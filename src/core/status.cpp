@@ -22,6 +22,7 @@ const char* to_string(Status s) noexcept {
     case Status::kAntipodalEscape: return "antipodal_escape";
     case Status::kSafeMode: return "safe_mode";
     case Status::kNotInitialized: return "not_initialized";
+    case Status::kRepeatedCommand: return "repeated_command";
   }
   return "unknown";
 }

@@ -4,14 +4,18 @@ add_library(acs::task_config ALIAS acs_task_config)
 target_include_directories(acs_task_config PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(acs_task_config PUBLIC acs::core)
 
-# Sample freshness gate (pure logic).
-add_library(acs_task_gate STATIC sample_gate.cpp)
-target_include_directories(acs_task_gate PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# The executive and the bus seam's fixed-size memory implementation: no DDS, so the
+# simulator's in-process runs, the unit tests and the fuzzers drive the real executive.
+add_library(acs_task_exec STATIC executive.cpp sample_gate.cpp convert.cpp in_memory_bus.cpp)
+add_library(acs::task_exec ALIAS acs_task_exec)
+target_include_directories(acs_task_exec PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(acs_task_exec PUBLIC acs::core)
 
 if(ACS_WITH_DDS)
   find_package(Threads REQUIRED)
   # DDS adapter and executive, shared by the task and the simulator's bridge.
-  add_library(acs_task_dds STATIC dds_io.cpp executive.cpp health_publisher.cpp security.cpp)
+  add_library(acs_task_dds STATIC dds_io.cpp dds_bus.cpp idl_convert.cpp health_publisher.cpp
+                                  security.cpp)
   add_library(acs::task_dds ALIAS acs_task_dds)
   # DDS Security profile (README "DDS Security"): init-time checks of the certificates and
   # signed documents with libcrypto. Without it the secure profile reports "no support".
@@ -23,7 +27,7 @@ if(ACS_WITH_DDS)
     message(STATUS "OpenSSL (libcrypto) not found: acs_task and acs_sim without the DDS Security profile")
   endif()
   target_include_directories(acs_task_dds PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(acs_task_dds PUBLIC acs::core acs_task_config acs_task_gate acs::idl
+  target_link_libraries(acs_task_dds PUBLIC acs::core acs_task_config acs_task_exec acs::idl
                         CycloneDDS::ddsc Threads::Threads)
 
   add_executable(acs_task main.cpp)

@@ -344,7 +344,7 @@ void DdsIo::close() noexcept {
 }
 
 template <typename T>
-int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max) noexcept {
+int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info) noexcept {
   if (reader <= 0) {
     return -1;
   }
@@ -361,6 +361,7 @@ int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max) noexcept {
   if (reader == pinned_reader_) {
     resolve_pins();  // only when a writer is waiting for its verdict
   }
+  const std::int64_t now = info != nullptr ? dds_time() : 0;
   // Compact: keep only valid data (a dispose or unregister carries none), oldest first.
   // (Samples of the pinned input have passed the pin's filter on their way in.)
   int valid = 0;
@@ -372,22 +373,48 @@ int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max) noexcept {
       std::memcpy(&out[valid], &out[i], sizeof(T));
     }
     last_source_ns_ = infos_[i].source_timestamp;
+    if (info != nullptr) {
+      info[valid].writer = infos_[i].publication_handle;
+      info[valid].source_time_ns = infos_[i].source_timestamp;
+      info[valid].reception_time_ns = now;
+    }
     ++valid;
   }
   return valid;
 }
 
-int DdsIo::take_samples(acs_msg_SensorSample* out, std::uint32_t max) noexcept {
-  return take(sample_reader_, out, max);
+int DdsIo::take_samples(acs_msg_SensorSample* out, std::uint32_t max, TakeInfo* info) noexcept {
+  return take(sample_reader_, out, max, info);
 }
-int DdsIo::take_mode_commands(acs_msg_ModeCommand* out, std::uint32_t max) noexcept {
-  return take(mode_reader_, out, max);
+int DdsIo::take_mode_commands(acs_msg_ModeCommand* out, std::uint32_t max, TakeInfo* info) noexcept {
+  return take(mode_reader_, out, max, info);
 }
-int DdsIo::take_torques(acs_msg_TorqueCommand* out, std::uint32_t max) noexcept {
-  return take(torque_reader_, out, max);
+int DdsIo::take_torques(acs_msg_TorqueCommand* out, std::uint32_t max, TakeInfo* info) noexcept {
+  return take(torque_reader_, out, max, info);
 }
-int DdsIo::take_health(acs_msg_ControllerHealth* out, std::uint32_t max) noexcept {
-  return take(health_reader_, out, max);
+int DdsIo::take_health(acs_msg_ControllerHealth* out, std::uint32_t max, TakeInfo* info) noexcept {
+  return take(health_reader_, out, max, info);
+}
+bool DdsIo::writer_matched(WriterKind kind, std::uint64_t writer) noexcept {
+  const dds_entity_t r = kind == WriterKind::kSample   ? sample_reader_
+                         : kind == WriterKind::kTorque ? torque_reader_
+                         : kind == WriterKind::kMode   ? mode_reader_
+                                                       : health_reader_;
+  if (r <= 0) {
+    return false;
+  }
+  dds_instance_handle_t handles[kMaxMatched];
+  const dds_return_t n = dds_get_matched_publications(r, handles, kMaxMatched);
+  if (n < 0) {
+    return false;
+  }
+  const std::size_t listed = static_cast<std::size_t>(n) < kMaxMatched ? static_cast<std::size_t>(n) : kMaxMatched;
+  for (std::size_t i = 0; i < listed; ++i) {
+    if (handles[i] == writer) {
+      return true;
+    }
+  }
+  return false;
 }
 bool DdsIo::write_torque(const acs_msg_TorqueCommand& cmd) noexcept {
   return torque_writer_ > 0 && dds_write(torque_writer_, &cmd) == DDS_RETCODE_OK;

@@ -1,30 +1,42 @@
-#include "task/executive.hpp"
+#include "acs/task/executive.hpp"
+
+#include <malloc.h>
 
 #include <cerrno>
 #include <cmath>
-#include <malloc.h>
-
 #include <cstdio>
-#include <cstring>
 #include <ctime>
+
+#include "acs/task/convert.hpp"
 
 namespace acs::task {
 
 namespace {
 
-std::int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
+// Seconds → ns for the executive's own timers: the loader bounds them; this clamps anyway
+// so that no value can overflow the int64 arithmetic below.
+std::int64_t seconds_to_ns(double s) noexcept {
+  if (!(s > 0.0)) {
+    return 0;
+  }
+  constexpr double kMaxS = 1.0e6;  // 11.6 days: far beyond every configured bound
+  return static_cast<std::int64_t>(std::llround((s < kMaxS ? s : kMaxS) * 1e9));
 }
 
-std::int64_t seconds_to_ns(double s) noexcept { return static_cast<std::int64_t>(s * 1e9); }
+// Executable rates: what the loader accepts, checked again here (the executive depends on it).
+constexpr double kMinRateHz = 0.1;
+constexpr double kMaxRateHz = 10'000.0;
 
-Vec3 vec(const double v[3]) noexcept { return Vec3(v[0], v[1], v[2]); }
-void put(const Vec3& v, double out[3]) noexcept {
-  out[0] = v.x();
-  out[1] = v.y();
-  out[2] = v.z();
+// Bytes of heap in use in all malloc arenas (glibc mallinfo2): at the loop's start and end only.
+std::size_t heap_in_use_bytes() noexcept {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+void report_heap(std::size_t after_init) noexcept {
+  std::fprintf(stderr,
+               "acs_task: heap in use (mallinfo2, all threads): after init %zu bytes, at exit "
+               "%zu bytes\n",
+               after_init, heap_in_use_bytes());
 }
 
 }  // namespace
@@ -32,131 +44,156 @@ void put(const Vec3& v, double out[3]) noexcept {
 __attribute__((weak)) void alloc_probe_start() noexcept {}
 __attribute__((weak)) void alloc_probe_stop() noexcept {}
 
-ControllerInputs to_inputs(const acs_msg_SensorSample& s) noexcept {
-  ControllerInputs in;
-  in.t_ns = s.t_ns;
-  in.omega_BI_B = vec(s.omega_BI_B);
-  in.lambda_IB = Quat(s.lambda_IB[0], s.lambda_IB[1], s.lambda_IB[2], s.lambda_IB[3]);
-  in.q_B_meas = vec(s.q_B);
-  in.r_G_m = vec(s.r_G_m);
-  in.v_G_m_s = vec(s.v_G_m_s);
-  in.omega_valid = (s.flags & acs_msg_SENSOR_OMEGA_VALID) != 0;
-  in.attitude_valid = (s.flags & acs_msg_SENSOR_ATTITUDE_VALID) != 0;
-  in.q_B_valid = (s.flags & acs_msg_SENSOR_Q_B_VALID) != 0;
-  in.nav_valid = (s.flags & acs_msg_SENSOR_NAV_VALID) != 0;
-  return in;
+std::int64_t MonotonicClock::monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
 }
 
-void fill_torque(const ControllerOutputs& out, std::uint64_t sequence,
-                 const acs_msg_SensorSample& answered, acs_msg_TorqueCommand& cmd) noexcept {
-  cmd = acs_msg_TorqueCommand{};
-  cmd.sequence_number = sequence;
-  cmd.sample_sequence = answered.sequence_number;
-  cmd.t_ns = answered.t_ns;
-  put(out.torque_B_Nm, cmd.torque_B_Nm);
-  cmd.mode = static_cast<std::uint8_t>(out.mode);
-  cmd.status = static_cast<std::uint8_t>(out.status);
-  cmd.saturated = out.saturated;
-  cmd.qhat_valid = out.plan_active;
-  put(out.qhat_B, cmd.qhat_B);
-  cmd.time_to_go_s = out.time_to_go_s;
-}
-
-Status apply_mode_command(Controller& c, const acs_msg_ModeCommand& m) noexcept {
-  switch (m.kind) {
-    case acs_msg_MODE_STANDBY: return c.request_mode(Mode::kStandby);
-    case acs_msg_MODE_STABILIZE: return c.request_mode(Mode::kStabilize);
-    case acs_msg_MODE_SAFE: return c.request_mode(Mode::kSafe);
-    case acs_msg_MODE_REORIENT:
-      return c.request_reorient(m.t1_s, vec(m.q_B_t1), vec(m.q_B_dot_t1));
-    case acs_msg_TARGET_POINTING_AXIS: return c.set_pointing_axis(vec(m.vector));
-    case acs_msg_TARGET_INERTIAL: return c.set_inertial_target(vec(m.vector));
-    default: return Status::kBadMode;
-  }
-}
-
-bool Executive::init(const TaskConfig& cfg, DdsIo& io) noexcept {
-  cfg_ = cfg;
-  io_ = &io;
-  health_ = TaskHealth{};
-  gate_ = SampleGate{};
-  torque_sequence_ = 0;
-  have_command_counter_ = false;
-  last_valid_rx_ns_ = now_ns();  // the never-received timer starts now
-  last_health_ns_ = last_valid_rx_ns_;
-  if (controller_.configure(cfg.controller).status != Status::kOk) {
+bool Executive::init(const TaskConfig& cfg, Bus& bus, Clock& clock) noexcept {
+  const ExecutiveConfig& e = cfg.executive;
+  if (!(e.rate_hz >= kMinRateHz && e.rate_hz <= kMaxRateHz)) {
     return false;
   }
-  return health_pub_.start(io);  // the telemetry thread is created here, at init
+  cfg_ = cfg;
+  bus_ = &bus;
+  clock_ = &clock;
+  period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / e.rate_hz));
+  sample_timeout_ns_ = seconds_to_ns(e.sample_timeout_s);
+  max_age_ns_ = seconds_to_ns(e.max_sample_age_s);
+  max_ahead_ns_ = seconds_to_ns(e.max_clock_ahead_s);
+  const std::int64_t window_ns = seconds_to_ns(e.resync_window_s);
+  if (sample_timeout_ns_ < period_ns_ || window_ns <= 0 || max_age_ns_ <= 0 || max_ahead_ns_ <= 0) {
+    return false;
+  }
+  gate_.configure(window_ns);
+  commands_gate_.reset();
+  health_ = TaskHealth{};
+  health_msg_ = ControllerHealthMsg{};
+  torque_sequence_ = 0;
+  last_command_counter_ = 0;
+  last_command_writer_ = 0;
+  last_command_status_ = Status::kOk;
+  ever_committed_ = false;
+  lost_announced_ = false;
+  probe_started_ = false;
+  last_valid_rx_ns_ = clock.monotonic_ns();  // the start-up timer starts now
+  last_health_ns_ = last_valid_rx_ns_;
+  cycles_at_last_health_ = 0;
+  received_at_last_health_ = 0;
+  return controller_.configure(cfg.controller).status == Status::kOk;
 }
 
-void Executive::shutdown() noexcept {
-  publish_health();
-  health_pub_.stop();
-}
-
-void Executive::handle_commands() noexcept {
-  const int n = io_->take_mode_commands(commands_, DdsIo::kMaxTake);
+void Executive::handle_commands(std::int64_t now) noexcept {
+  const int n = bus_->take_commands(commands_, Bus::kMaxTake);
   for (int i = 0; i < n; ++i) {
-    const acs_msg_ModeCommand& m = commands_[i];
-    if (have_command_counter_ && m.counter <= last_command_counter_) {
-      ++health_.commands_rejected;  // a repeat or an old command: refused, counted
+    const ReceivedCommand& r = commands_[i];
+    last_command_counter_ = r.msg.counter;
+    last_command_writer_ = r.writer;
+    if (commands_gate_.check(r.writer, r.msg.counter, now) == CommandVerdict::kRepeat) {
+      ++health_.commands_replayed;  // a repeat or an old command of this writer: refused
+      last_command_status_ = Status::kRepeatedCommand;
       continue;
     }
-    have_command_counter_ = true;
-    last_command_counter_ = m.counter;
-    if (apply_mode_command(controller_, m) == Status::kOk) {
+    last_command_status_ = apply_mode_command(controller_, r.msg);
+    if (last_command_status_ == Status::kOk) {
       ++health_.commands_accepted;
     } else {
       ++health_.commands_rejected;
     }
   }
+  health_.command_writers_seen = commands_gate_.writers_seen();
   if (n > 0) {
-    publish_health();  // acknowledges the command counter at once
+    publish_health();  // acknowledges each command's counter at once
   }
 }
 
-bool Executive::process_sample(const acs_msg_SensorSample& s, std::int64_t now, bool check_age) noexcept {
-  ++health_.samples_received;
-  // A publisher that starts again (sequence 1 after a history) is a restarted plant or
-  // sensor process: start afresh rather than refuse everything it sends.
-  if (s.sequence_number == 1 && gate_.last_sequence() > 1) {
-    gate_.reset();
-    controller_.restart();  // counters are kept: nothing is lost from the health report
-    ++health_.peer_restarts;
-  }
-  const SampleVerdict v = gate_.check(s.sequence_number, s.t_ns);
-  health_.samples_missing = gate_.counters().missing;
-  if (v != SampleVerdict::kAccept) {
+void Executive::count_refusal(SampleVerdict v) noexcept {
+  if (v == SampleVerdict::kOtherWriter) {
+    ++health_.samples_other_writer;
+  } else {
     ++health_.samples_out_of_order;
+  }
+}
+
+bool Executive::clock_checks(const ReceivedSample& r, bool realtime) noexcept {
+  const std::int64_t age = r.reception_time_ns - r.source_time_ns;  // both wall clock
+  if (age < -max_ahead_ns_) {
+    ++health_.samples_ahead;  // the writer's clock runs ahead: it cannot look fresh forever
     return false;
   }
-  if (check_age) {
-    const std::int64_t age = dds_time() - io_->last_source_time_ns();
-    if (age > seconds_to_ns(cfg_.executive.max_sample_age_s)) {
-      ++health_.samples_stale;
-      return false;
-    }
+  if (realtime && age > max_age_ns_) {
+    ++health_.samples_stale;
+    return false;
   }
-  const std::int64_t t0 = now_ns();
+  return true;
+}
+
+void Executive::supersede(const ReceivedSample& r, std::int64_t now) noexcept {
+  ++health_.samples_received;
+  const SensorSampleMsg& s = r.msg;
+  const Admission a =
+      gate_.admit(r.writer, s.sequence, s.t_ns, (s.flags & kSensorStreamRestart) != 0, now,
+                  [this](WriterId w) { return bus_->writer_alive(w); });
+  if (a.verdict != SampleVerdict::kAccept) {
+    count_refusal(a.verdict);
+    return;
+  }
+  gate_.note_refused_in_order(a, s.sequence);  // not missing: superseded by a newer one
+  ++health_.samples_stale;
+}
+
+bool Executive::process_sample(const ReceivedSample& r, std::int64_t now, bool realtime) noexcept {
+  ++health_.samples_received;
+  const SensorSampleMsg& s = r.msg;
+  const Admission a =
+      gate_.admit(r.writer, s.sequence, s.t_ns, (s.flags & kSensorStreamRestart) != 0, now,
+                  [this](WriterId w) { return bus_->writer_alive(w); });
+  health_.sample_writers_seen = gate_.writers_seen();
+  if (a.verdict != SampleVerdict::kAccept) {
+    count_refusal(a.verdict);
+    return false;
+  }
+  if (!clock_checks(r, realtime)) {
+    gate_.note_refused_in_order(a, s.sequence);
+    return false;
+  }
+  // A stream that starts again (not the first one) may restart its clock: the controller
+  // forgets the old time base and keeps the operator's intent.
+  const bool discontinuity = a.start != StreamStart::kNone && a.start != StreamStart::kFirst;
+  if (discontinuity) {
+    controller_.resume_stream();
+  }
+  const std::int64_t t0 = clock_->monotonic_ns();
   const std::uint64_t rejected_before = controller_.counters().inputs_rejected;
   controller_.step(to_inputs(s), out_);
-  if (controller_.counters().inputs_rejected > rejected_before) {
-    ++health_.samples_rejected;
-  } else {
+  const bool valid = controller_.counters().inputs_rejected == rejected_before;
+  if (valid) {
+    bool jump = false;
+    health_.samples_missing += gate_.commit(a, s.sequence, s.t_ns, now, &jump);
+    health_.sequence_jumps += jump ? 1U : 0U;
+    switch (a.start) {
+      case StreamStart::kSwitch: ++health_.sample_writer_switches; break;
+      case StreamStart::kRestart: ++health_.stream_restarts; break;
+      case StreamStart::kResync: ++health_.resyncs; break;
+      case StreamStart::kFirst:
+      case StreamStart::kNone: break;
+    }
+    ever_committed_ = true;
     last_valid_rx_ns_ = now;
     health_.link_ok = true;
     lost_announced_ = false;
+  } else {
+    ++health_.samples_rejected;
+    gate_.note_refused_in_order(a, s.sequence);
   }
   last_sample_t_ns_ = s.t_ns;
-  acs_msg_TorqueCommand cmd;
-  fill_torque(out_, ++torque_sequence_, s, cmd);
-  if (io_->write_torque(cmd)) {
+  if (bus_->write_torque(make_torque(out_, ++torque_sequence_, s))) {
     ++health_.torques_published;
   } else {
     ++health_.publish_errors;
   }
-  const std::int64_t exec = now_ns() - t0;
+  const std::int64_t exec = clock_->monotonic_ns() - t0;
   health_.last_exec_ns = exec;
   if (exec > health_.max_exec_ns) {
     health_.max_exec_ns = exec;
@@ -170,14 +207,15 @@ bool Executive::process_sample(const acs_msg_SensorSample& s, std::int64_t now, 
 }
 
 void Executive::check_link(std::int64_t now) noexcept {
-  if (lost_announced_) {
-    return;  // already lost and reported; cleared by the next valid sample
+  if (lost_announced_ || now - last_valid_rx_ns_ <= sample_timeout_ns_) {
+    return;  // fresh, or already lost and reported (cleared by the next committed sample)
   }
-  if (now - last_valid_rx_ns_ <= seconds_to_ns(cfg_.executive.sample_timeout_s)) {
-    return;
+  // Lost (after samples had come), or none since start: counted and reported once.
+  if (ever_committed_) {
+    ++health_.link_losses;
+  } else {
+    ++health_.startup_timeouts;
   }
-  // Lost, or never received since start: counted and reported once per loss.
-  ++health_.link_losses;
   health_.link_ok = false;
   lost_announced_ = true;
   controller_.declare_input_loss();
@@ -186,13 +224,13 @@ void Executive::check_link(std::int64_t now) noexcept {
 }
 
 void Executive::publish_zero_torque() noexcept {
-  acs_msg_TorqueCommand cmd{};
-  cmd.sequence_number = ++torque_sequence_;
+  TorqueCommandMsg cmd;
+  cmd.sequence = ++torque_sequence_;
   cmd.sample_sequence = 0;
   cmd.t_ns = last_sample_t_ns_;
   cmd.mode = static_cast<std::uint8_t>(Mode::kSafe);
   cmd.status = static_cast<std::uint8_t>(Status::kInputMissing);
-  if (io_->write_torque(cmd)) {
+  if (bus_->write_torque(cmd)) {
     ++health_.torques_published;
   } else {
     ++health_.publish_errors;
@@ -201,70 +239,93 @@ void Executive::publish_zero_torque() noexcept {
 
 void Executive::publish_health() noexcept {
   const ControllerCounters& c = controller_.counters();
-  acs_msg_ControllerHealth h{};
+  ControllerHealthMsg& h = health_msg_;
   h.t_ns = last_sample_t_ns_;
   h.mode = static_cast<std::uint8_t>(health_.link_ok ? controller_.mode() : Mode::kSafe);
   h.last_status = static_cast<std::uint8_t>(out_.status);
-  h.cycles = health_.cycles;
-  h.cycle_slips = health_.cycle_slips;
-  h.last_exec_ns = health_.last_exec_ns;
-  h.max_exec_ns = health_.max_exec_ns;
-  h.last_wake_late_ns = health_.last_wake_late_ns;
-  h.max_wake_late_ns = health_.max_wake_late_ns;
-  h.samples_received = health_.samples_received;
-  h.samples_stale = health_.samples_stale;
-  h.samples_rejected = health_.samples_rejected;
-  h.samples_out_of_order = health_.samples_out_of_order;
-  h.samples_missing = health_.samples_missing;
-  h.commands_accepted = health_.commands_accepted;
-  h.commands_rejected = health_.commands_rejected;
-  h.last_command_counter = last_command_counter_;
+  h.task = health_;
   h.saturation_count = c.saturated_steps;
   h.safe_entries = c.safe_entries;
-  h.torques_published = health_.torques_published;
-  h.link_losses = health_.link_losses;
-  h.sample_writers_alive = io_->peers_alive();
-  h.link_ok = health_.link_ok;
+  h.last_command_counter = last_command_counter_;
+  h.last_command_writer = last_command_writer_;
+  h.last_command_status = static_cast<std::uint8_t>(last_command_status_);
+  h.sample_writers_alive = bus_->sample_writers_alive();
+  h.refused_by_pin = bus_->refused_by_pin();
   h.psi_rad = out_.psi_rad;
   h.time_to_go_s = out_.time_to_go_s;
-  h.commands_refused_sender = io_->refused_samples();  // secure profile: not the operator
-  health_pub_.submit(h);
-  last_health_ns_ = now_ns();
+  if (!bus_->write_health(h)) {
+    ++health_.publish_errors;
+  }
+  last_health_ns_ = clock_->monotonic_ns();
   cycles_at_last_health_ = health_.cycles;
   received_at_last_health_ = health_.samples_received;
 }
 
-void Executive::maybe_publish_health(bool force) noexcept {
-  // Every health_every_cycles cycles, but at most 10 times per wall second (lockstep runs
-  // thousands of cycles a second: health there would cost more than the control), and at
-  // least once a wall second.
-  const std::int64_t since = now_ns() - last_health_ns_;
-  const bool due_cycles = health_.cycles - cycles_at_last_health_ >= cfg_.executive.health_every_cycles &&
-                          since >= 100'000'000LL;
-  const bool due_time = since >= 1'000'000'000LL;
-  if (force || due_cycles || due_time) {
+void Executive::maybe_publish_health(std::int64_t now) noexcept {
+  // Every health_every_cycles cycles, but at most 10 times per second of the executive's
+  // clock (lockstep runs thousands of cycles a second: health there would cost more than the
+  // control), and at least once a second.
+  const std::int64_t since = now - last_health_ns_;
+  const bool due_cycles =
+      health_.cycles - cycles_at_last_health_ >= cfg_.executive.health_every_cycles &&
+      since >= 100'000'000LL;
+  if (due_cycles || since >= 1'000'000'000LL) {
     publish_health();
   }
 }
 
-namespace {
-// Bytes of heap in use in all malloc arenas (glibc mallinfo2): at the loop's start and end only.
-std::size_t heap_in_use_bytes() noexcept {
-  const struct mallinfo2 mi = mallinfo2();
-  return mi.uordblks + mi.hblkhd;
+int Executive::lockstep_cycle() noexcept {
+  const std::int64_t now = clock_->monotonic_ns();
+  handle_commands(now);
+  const int n = bus_->take_samples(samples_, Bus::kMaxTake);
+  if (n < 0) {
+    return -1;
+  }
+  for (int i = 0; i < n; ++i) {
+    (void)process_sample(samples_[i], now, false);  // the simulator owns time: no age
+  }
+  check_link(now);
+  maybe_publish_health(now);
+  return n;
 }
-void report_heap(std::size_t after_init) noexcept {
-  std::fprintf(stderr,
-               "acs_task: heap in use (mallinfo2, all threads): after init %zu bytes, at exit "
-               "%zu bytes\n",
-               after_init, heap_in_use_bytes());
+
+int Executive::realtime_tick(std::int64_t wake_ns) noexcept {
+  ++health_.ticks;
+  handle_commands(wake_ns);
+  const int n = bus_->take_samples(samples_, Bus::kMaxTake);
+  if (n < 0) {
+    return -1;
+  }
+  if (n == 0) {
+    ++health_.samples_stale;  // a tick with no new sample
+  } else {
+    // Answer the newest sample this tick can use: try from the newest back, so that a
+    // newest one refused before the controller (another writer's, a duplicate, a clock
+    // ahead) does not cost the tick its control step; the older ones are superseded
+    // (bookkept, counted stale).
+    int answered = -1;
+    for (int i = n - 1; i >= 0 && answered < 0; --i) {
+      if (process_sample(samples_[i], wake_ns, true)) {
+        answered = i;
+      }
+    }
+    for (int i = 0; i < answered; ++i) {
+      supersede(samples_[i], wake_ns);
+    }
+  }
+  check_link(wake_ns);
+  if (!health_.link_ok) {
+    publish_zero_torque();  // no rate known: command nothing, every tick
+  }
+  maybe_publish_health(wake_ns);
+  return n;
 }
-}  // namespace
 
 int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
   heap_after_init_bytes_ = heap_in_use_bytes();
-  const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / cfg_.executive.rate_hz));
-  std::int64_t next = now_ns() + period;
+  const std::int64_t period = period_ns_;
+  std::int64_t next = clock_->monotonic_ns() + period;
+  int rc = 0;
   while (!stop.load(std::memory_order_relaxed)) {
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(next / 1'000'000'000LL);
@@ -274,9 +335,8 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
         break;
       }
     }
-    const std::int64_t wake = now_ns();
+    const std::int64_t wake = clock_->monotonic_ns();
     const std::int64_t late = wake - next;
-    ++health_.ticks;
     health_.last_wake_late_ns = late;
     if (late > health_.max_wake_late_ns) {
       health_.max_wake_late_ns = late;
@@ -288,30 +348,10 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
       health_.cycle_slips += static_cast<std::uint64_t>(missed);
       next += missed * period;
     }
-    handle_commands();
-    const int n = io_->take_samples(samples_, DdsIo::kMaxTake);
-    if (n < 0) {
-      return 1;
+    if (realtime_tick(wake) < 0) {
+      rc = 1;
+      break;
     }
-    if (n == 0) {
-      ++health_.samples_stale;  // a tick with no new sample
-    } else {
-      // Older samples of the batch are superseded by the newest: bookkept, counted stale.
-      for (int i = 0; i + 1 < n; ++i) {
-        ++health_.samples_received;
-        if (gate_.check(samples_[i].sequence_number, samples_[i].t_ns) == SampleVerdict::kAccept) {
-          ++health_.samples_stale;
-        } else {
-          ++health_.samples_out_of_order;
-        }
-      }
-      (void)process_sample(samples_[n - 1], wake, true);
-    }
-    check_link(wake);
-    if (!health_.link_ok) {
-      publish_zero_torque();  // no rate known: command nothing, every tick
-    }
-    maybe_publish_health(false);
     next += period;
   }
   alloc_probe_stop();
@@ -323,32 +363,26 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
                static_cast<long long>(lateness_.quantile_ns(0.99)),
                static_cast<long long>(lateness_.max_ns()));
   report_heap(heap_after_init_bytes_);
-  return 0;
+  return rc;
 }
 
 int Executive::run_lockstep(const std::atomic<bool>& stop) noexcept {
   heap_after_init_bytes_ = heap_in_use_bytes();
+  int rc = 0;
   while (!stop.load(std::memory_order_relaxed)) {
-    const bool got = io_->wait_for_data(100'000'000LL);
+    const bool got = bus_->wait_for_data(100'000'000LL);
     if (!got && (health_.cycles != cycles_at_last_health_ ||
                  health_.samples_received != received_at_last_health_)) {
       publish_health();  // the simulator paused or finished: report the final counts now
     }
-    handle_commands();
-    const int n = io_->take_samples(samples_, DdsIo::kMaxTake);
-    if (n < 0) {
-      return 1;
+    if (lockstep_cycle() < 0) {
+      rc = 1;
+      break;
     }
-    const std::int64_t now = now_ns();
-    for (int i = 0; i < n; ++i) {
-      (void)process_sample(samples_[i], now, false);  // the simulator owns time: no age
-    }
-    check_link(now);
-    maybe_publish_health(false);
   }
   alloc_probe_stop();
   report_heap(heap_after_init_bytes_);
-  return 0;
+  return rc;
 }
 
 }  // namespace acs::task

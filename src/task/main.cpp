@@ -10,9 +10,10 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
+#include "acs/task/executive.hpp"
+#include "task/dds_bus.hpp"
 #include "task/dds_io.hpp"
-#include "task/executive.hpp"
 #include "task/security.hpp"
 
 namespace {
@@ -25,7 +26,7 @@ void usage(std::FILE* f) {
   std::fprintf(f,
                "usage: acs_task --config FILE [--domain N] [--lockstep] [--check-config]\n"
                "  --config FILE    task configuration (TOML), validated whole before start\n"
-               "  --domain N       DDS domain id 0..232 (overrides [dds] domain_id)\n"
+               "  --domain N       DDS domain id 0..230 (overrides [dds] domain_id)\n"
                "  --lockstep       step on each new sample with the sample's time (the\n"
                "                   simulator owns time) instead of the fixed-rate clock\n"
                "  --check-config   validate the configuration and exit (0 valid, 2 not)\n"
@@ -37,9 +38,15 @@ void usage(std::FILE* f) {
                "Environment: CYCLONEDDS_URI selects the DDS configuration.\n");
 }
 
+// Decimal digits only (no sign, no space, no base prefix), at most `max`.
 bool parse_uint(const char* s, unsigned long max, unsigned long& out) {
   if (s == nullptr || *s == '\0') {
     return false;
+  }
+  for (const char* c = s; *c != '\0'; ++c) {
+    if (*c < '0' || *c > '9') {
+      return false;
+    }
   }
   char* end = nullptr;
   errno = 0;
@@ -67,8 +74,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(a, "--config") == 0 && has_value) {
       config_path = argv[++i];
     } else if (std::strcmp(a, "--domain") == 0 && has_value) {
-      if (!parse_uint(argv[++i], 232, domain)) {
-        std::fprintf(stderr, "acs_task: --domain: expected an integer 0..232, got '%s'\n", argv[i]);
+      // 0..230: the domains Cyclone DDS can map to ports (232 is its limit) that the
+      // security permissions also grant (config/security/permissions: 0..230).
+      if (!parse_uint(argv[++i], 230, domain)) {
+        std::fprintf(stderr, "acs_task: --domain: expected an integer 0..230, got '%s'\n", argv[i]);
         return 2;
       }
       have_domain = true;
@@ -156,10 +165,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "acs_task: %s\n", dds_err);
     return 1;
   }
+  static acs::task::DdsBus bus;
+  static acs::task::MonotonicClock clock;
   static acs::task::Executive exec;
-  if (!exec.init(cfg, io)) {
-    std::fprintf(stderr, "acs_task: controller refused the configuration, or the telemetry "
-                         "thread could not be started\n");
+  if (!bus.start(io)) {
+    std::fprintf(stderr, "acs_task: the telemetry thread could not be started\n");
+    return 1;
+  }
+  if (!exec.init(cfg, bus, clock)) {
+    std::fprintf(stderr, "acs_task: the executive refused the configuration (%s)\n", config_path);
     return 2;
   }
   exec.set_alloc_probe_warmup(probe_warmup);
@@ -183,30 +197,20 @@ int main(int argc, char** argv) {
   const int rc = lockstep ? exec.run_lockstep(g_stop) : exec.run_realtime(g_stop);
 
   exec.publish_zero_torque();
-  exec.shutdown();
+  exec.publish_health();
+  bus.stop();  // the telemetry thread writes the last snapshot, then ends
   const acs::task::TaskHealth& h = exec.health();
-  char refused[160] = "";
+  // One line with every counter of the list (acs/task/health.hpp), name=value.
+  std::fprintf(stderr, "acs_task: stopped:");
+#define ACS_PRINT_COUNTER(name, type, doc) \
+  std::fprintf(stderr, " " #name "=%lld", static_cast<long long>(h.name));
+  ACS_TASK_HEALTH_COUNTERS(ACS_PRINT_COUNTER)
+#undef ACS_PRINT_COUNTER
   if (io.pinned()) {
-    std::snprintf(refused, sizeof refused,
-                  ", commands refused (writer not the operator) %llu from %u writers",
-                  static_cast<unsigned long long>(io.refused_samples()), io.refused_writers());
+    std::fprintf(stderr, " refused_by_pin=%llu refused_writers=%u",
+                 static_cast<unsigned long long>(io.refused_samples()), io.refused_writers());
   }
-  std::fprintf(stderr,
-               "acs_task: stopped: cycles %llu, slips %llu, max exec %lld ns, received %llu, "
-               "stale %llu, rejected %llu, out of order %llu, missing %llu, commands %llu/%llu, "
-               "link losses %llu, peer restarts %llu%s\n",
-               static_cast<unsigned long long>(h.cycles),
-               static_cast<unsigned long long>(h.cycle_slips),
-               static_cast<long long>(h.max_exec_ns),
-               static_cast<unsigned long long>(h.samples_received),
-               static_cast<unsigned long long>(h.samples_stale),
-               static_cast<unsigned long long>(h.samples_rejected),
-               static_cast<unsigned long long>(h.samples_out_of_order),
-               static_cast<unsigned long long>(h.samples_missing),
-               static_cast<unsigned long long>(h.commands_accepted),
-               static_cast<unsigned long long>(h.commands_rejected),
-               static_cast<unsigned long long>(h.link_losses),
-               static_cast<unsigned long long>(h.peer_restarts), refused);
+  std::fprintf(stderr, "\n");
   io.close();
   return rc;
 }

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "ipopt_reorientation.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 int main(int argc, char** argv) {
   acs::bench::SolveOptions o;

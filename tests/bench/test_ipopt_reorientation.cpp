@@ -12,7 +12,7 @@
 #include <string>
 
 #include "ipopt_reorientation.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 //   n × (u8 field, u8 kind, value bytes) on the parameter set, then up to 400 operations:
 //   step with a plausible sample corrupted by raw bit patterns, or a command
 //   (request_mode with any byte, request_reorient with fuzzed t1/q/q̇, set_pointing_axis,
-//   set_inertial_target, declare_input_loss, restart).
+//   set_inertial_target, declare_input_loss, resume_stream).
 // Properties (abort on violation):
 //   * validate() rejecting the set ⇒ configure() returns the same status and field, and the
 //     controller configured before behaves exactly like a twin that never saw the bad set;
@@ -180,7 +180,7 @@ bool operate(Bytes& b, Controller* cs[], int n, std::int64_t& t_ns) {
       has_status = false;
       break;
     case 6:
-      for (int i = 0; i < n; ++i) cs[i]->restart();
+      for (int i = 0; i < n; ++i) cs[i]->resume_stream();
       has_status = false;
       break;
     default: {

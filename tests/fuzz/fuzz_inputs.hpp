@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "fuzz_common.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 namespace acs::fuzz {
 

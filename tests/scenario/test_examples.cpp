@@ -8,7 +8,7 @@
 #include "acs_sim/inprocess_port.hpp"
 #include "acs_sim/simulation.hpp"
 #include "../support/examples.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 namespace {
 

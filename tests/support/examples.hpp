@@ -5,7 +5,7 @@
 #include <string>
 
 #include "acs_sim/simulation.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 namespace acs::test {
 

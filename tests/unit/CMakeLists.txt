@@ -29,8 +29,18 @@ if(ACS_BUILD_SIM)
   acs_add_gtest(test_sim_models SOURCES test_sensors.cpp test_actuator.cpp LIBS acs::sim_engine)
 endif()
 
-# --- task: configuration and sample gate ---
-acs_add_gtest(test_task SOURCES test_task.cpp LIBS acs::task_config acs_task_gate)
+# --- task: the executive, its gates and the in-memory bus (no DDS) ---
+if(ACS_SANITIZE)
+  acs_add_gtest(test_executive SOURCES test_executive.cpp LIBS acs::task_exec)
+  target_compile_definitions(test_executive PRIVATE ACS_NO_ALLOC_COUNT=1)
+else()
+  acs_add_gtest(test_executive
+    SOURCES test_executive.cpp ../support/alloc_counter.cpp ../support/malloc_interposer.cpp
+    LIBS acs::task_exec)
+endif()
+
+# --- task: configuration ---
+acs_add_gtest(test_task SOURCES test_task.cpp LIBS acs::task_config)
 target_compile_definitions(test_task PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # --- the traditional peer of Theorem 1 (issue 6): the Lyapunov pointing law ---

@@ -243,17 +243,66 @@ TEST(ControllerInputs, TimeGoingBackwardsIsRejected) {
   EXPECT_EQ(ctl.step(valid_inputs(1'100'000'000), out), Status::kOk);
 }
 
-TEST(ControllerInputs, RestartAcceptsAClockThatStartsAgainAndKeepsCounters) {
+TEST(ControllerInputs, ResumeStreamAcceptsAClockThatStartsAgainAndKeepsCounters) {
   Controller ctl;
   ASSERT_EQ(ctl.configure(example1_params()).status, Status::kOk);
   ControllerOutputs out;
   ASSERT_EQ(ctl.step(valid_inputs(100'000'000'000), out), Status::kOk);
   ASSERT_EQ(ctl.step(valid_inputs(0), out), Status::kTimeNotIncreasing);
-  ctl.restart();
+  ctl.resume_stream();
   EXPECT_EQ(ctl.step(valid_inputs(0), out), Status::kOk);
   EXPECT_EQ(ctl.counters().steps, 3u);
   EXPECT_EQ(ctl.counters().inputs_rejected, 1u);
   EXPECT_EQ(ctl.mode(), Mode::kStabilize);
+}
+
+// Defect 2 of issue 12: a sensor restart used to return to initial_mode. The operator's
+// STANDBY and SAFE stay.
+TEST(ControllerInputs, ResumeStreamKeepsTheCommandedMode) {
+  for (const Mode m : {Mode::kStandby, Mode::kSafe}) {
+    Controller ctl;
+    ASSERT_EQ(ctl.configure(example1_params()).status, Status::kOk);
+    ControllerOutputs out;
+    ASSERT_EQ(ctl.step(valid_inputs(1'000'000'000), out), Status::kOk);
+    ASSERT_EQ(ctl.request_mode(m), Status::kOk);
+    ctl.resume_stream();
+    ctl.step(valid_inputs(0), out);
+    EXPECT_EQ(ctl.mode(), m);
+    EXPECT_EQ(ctl.commanded_mode(), m);
+  }
+}
+
+// A REORIENT whose t1 is ahead on the new stream's clock is replanned from the state there
+// (same terminal conditions); one whose t1 has passed holds q_B(t1).
+TEST(ControllerInputs, ResumeStreamReplansAManoeuvreWhoseT1IsAheadAndHoldsOnePassed) {
+  const Vec3 q1 = Vec3(1.0, 1.0, 0.0).normalized();
+  for (const bool t1_ahead : {true, false}) {
+    Controller ctl;
+    ASSERT_EQ(ctl.configure(example1_params()).status, Status::kOk);
+    ControllerOutputs out;
+    ASSERT_EQ(ctl.step(valid_inputs(10'000'000'000), out), Status::kOk);
+    ASSERT_EQ(ctl.request_reorient(400.0, q1, Vec3::Zero()), Status::kOk);
+    ASSERT_EQ(ctl.step(valid_inputs(10'100'000'000), out), Status::kOk);
+    ASSERT_TRUE(ctl.plan().valid());
+    const std::uint64_t built = ctl.counters().plans_built;
+    ctl.resume_stream();
+    // The new stream's clock: 50 s (t1 = 400 s ahead) or 500 s (t1 passed).
+    const std::int64_t t_ns = t1_ahead ? 50'000'000'000 : 500'000'000'000;
+    ctl.step(valid_inputs(t_ns), out);
+    EXPECT_EQ(ctl.mode(), Mode::kReorient);
+    EXPECT_EQ(ctl.commanded_mode(), Mode::kReorient);
+    if (t1_ahead) {
+      ASSERT_TRUE(ctl.plan().valid());
+      EXPECT_EQ(ctl.counters().plans_built, built + 1);
+      EXPECT_DOUBLE_EQ(ctl.plan().t1_s(), 400.0);
+      EXPECT_NEAR(ctl.plan().t0_s(), 50.0, 1e-9);
+      EXPECT_TRUE(out.plan_active);
+    } else {
+      EXPECT_FALSE(ctl.plan().valid());  // holds q_B(t1)
+      EXPECT_FALSE(out.plan_active);
+      EXPECT_EQ(ctl.counters().plans_built, built);
+    }
+  }
 }
 
 TEST(ControllerInputs, MissingNavigationFixIsBridgedForNavHold) {

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "task/lateness_histogram.hpp"
+#include "acs/task/lateness_histogram.hpp"
 
 namespace {
 

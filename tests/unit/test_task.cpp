@@ -1,5 +1,5 @@
-// The task's pure parts: configuration loading (every bad file gives file:line:column, the
-// key and the reason), the sample freshness gate, and the bus ↔ controller conversions.
+// The task's configuration loading (every bad file gives file:line:column, the key and the
+// reason). The executive, its gates and conversions: test_executive.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,14 +7,11 @@
 #include <fstream>
 #include <string>
 
-#include "task/config.hpp"
-#include "task/sample_gate.hpp"
+#include "acs/task/config.hpp"
 
 namespace {
 
 using acs::task::ConfigError;
-using acs::task::SampleGate;
-using acs::task::SampleVerdict;
 using acs::task::TaskConfig;
 
 std::string base_config() {
@@ -127,23 +124,6 @@ TEST(TaskConfig, MissingFileIsReported) {
   EXPECT_NE(std::string(err.message).find("/nonexistent/acs.toml: cannot open"),
             std::string::npos)
       << err.message;
-}
-
-TEST(SampleGate, AcceptsIncreasingAndCountsEverythingElse) {
-  SampleGate g;
-  EXPECT_EQ(g.check(1, 100), SampleVerdict::kAccept);
-  EXPECT_EQ(g.check(2, 200), SampleVerdict::kAccept);
-  EXPECT_EQ(g.check(2, 200), SampleVerdict::kDuplicate);
-  EXPECT_EQ(g.check(1, 300), SampleVerdict::kOutOfOrder);
-  EXPECT_EQ(g.check(3, 200), SampleVerdict::kTimeNotIncreasing);
-  EXPECT_EQ(g.check(6, 600), SampleVerdict::kAccept);  // 3, 4, 5 never arrived
-  EXPECT_EQ(g.counters().accepted, 3u);
-  EXPECT_EQ(g.counters().duplicates, 1u);
-  EXPECT_EQ(g.counters().out_of_order, 2u);
-  EXPECT_EQ(g.counters().missing, 3u);
-  g.reset();
-  EXPECT_EQ(g.check(1, 0), SampleVerdict::kAccept);  // a restarted publisher
-  EXPECT_EQ(g.counters().missing, 3u);
 }
 
 }  // namespace

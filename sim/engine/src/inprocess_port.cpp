@@ -2,51 +2,94 @@
 
 namespace acs::sim {
 
-ControllerInputs to_controller_inputs(const SensorSample& s) {
-  ControllerInputs in;
-  in.t_ns = s.t_ns;
-  in.omega_BI_B = s.omega_BI_B;
-  in.lambda_IB = s.lambda_IB;
-  in.q_B_meas = s.q_B;
-  in.r_G_m = s.r_G_m;
-  in.v_G_m_s = s.v_G_m_s;
-  in.omega_valid = s.omega_valid;
-  in.attitude_valid = s.attitude_valid;
-  in.q_B_valid = s.q_B_valid;
-  in.nav_valid = s.nav_valid;
-  return in;
+acs::task::SensorSampleMsg to_bus(const SensorSample& s) {
+  acs::task::SensorSampleMsg m;
+  m.sequence = s.sequence;
+  m.t_ns = s.t_ns;
+  m.omega_BI_B = s.omega_BI_B;
+  m.lambda_IB = s.lambda_IB;
+  m.q_B = s.q_B;
+  m.r_G_m = s.r_G_m;
+  m.v_G_m_s = s.v_G_m_s;
+  m.flags = (s.omega_valid ? acs::task::kSensorOmegaValid : 0U) |
+            (s.attitude_valid ? acs::task::kSensorAttitudeValid : 0U) |
+            (s.q_B_valid ? acs::task::kSensorQBValid : 0U) |
+            (s.nav_valid ? acs::task::kSensorNavValid : 0U);
+  return m;
+}
+
+void from_bus(const acs::task::TorqueCommandMsg& m, TorqueReply& r) {
+  r = TorqueReply{};
+  r.received = true;
+  r.sequence = m.sequence;
+  r.sample_sequence = m.sample_sequence;
+  r.torque_B_Nm = m.torque_B_Nm;
+  r.mode = m.mode;
+  r.status = m.status;
+  r.saturated = m.saturated;
+  r.qhat_valid = m.qhat_valid;
+  r.qhat_B = m.qhat_B;
+  r.time_to_go_s = m.time_to_go_s;
+}
+
+acs::task::ModeCommandMsg to_bus(const TimedCommand& c) {
+  acs::task::ModeCommandMsg m;
+  switch (c.kind) {
+    case TimedCommand::Kind::kStandby: m.kind = acs::task::kCommandStandby; break;
+    case TimedCommand::Kind::kStabilize: m.kind = acs::task::kCommandStabilize; break;
+    case TimedCommand::Kind::kSafe: m.kind = acs::task::kCommandSafe; break;
+    case TimedCommand::Kind::kReorient: m.kind = acs::task::kCommandReorient; break;
+  }
+  m.t1_s = c.t1_s;
+  m.q_B_t1 = c.q_B_t1;
+  m.q_B_dot_t1 = c.q_B_dot_t1;
+  return m;
+}
+
+bool InProcessPort::configure(const acs::task::TaskConfig& cfg) {
+  bus_->reset();
+  clock_.t_ns = 0;
+  command_counter_ = 0;
+  return exec_->init(cfg, *bus_, clock_);
 }
 
 bool InProcessPort::configure(const ControllerParams& params) {
-  sequence_ = 0;
-  return controller_.configure(params).status == Status::kOk;
+  acs::task::TaskConfig cfg;
+  cfg.controller = params;
+  return configure(cfg);
+}
+
+void InProcessPort::advance_clock(std::int64_t t_ns) {
+  // The simulator owns time: the executive's clock and the bus's wall clock are the sample
+  // time (never backwards, so that the executive's timers stay monotonic).
+  if (t_ns > clock_.t_ns) {
+    clock_.t_ns = t_ns;
+  }
+  bus_->set_wall_time_ns(clock_.t_ns);
 }
 
 void InProcessPort::exchange(const SensorSample& sample, TorqueReply& reply) {
-  controller_.step(to_controller_inputs(sample), out_);
+  advance_clock(sample.t_ns);
   reply = TorqueReply{};
-  reply.received = true;
-  reply.sequence = ++sequence_;
-  reply.sample_sequence = sample.sequence;
-  reply.torque_B_Nm = out_.torque_B_Nm;
-  reply.mode = static_cast<std::uint8_t>(out_.mode);
-  reply.status = static_cast<std::uint8_t>(out_.status);
-  reply.saturated = out_.saturated;
-  reply.qhat_valid = out_.plan_active;
-  reply.qhat_B = out_.qhat_B;
-  reply.time_to_go_s = out_.time_to_go_s;
+  bus_->push_sample(to_bus(sample), kSensorWriter, clock_.t_ns);
+  exec_->lockstep_cycle();
+  const int n = bus_->take_torques(torques_, acs::task::InMemoryBus::kCapacity);
+  for (int i = 0; i < n; ++i) {  // the answer to this sample (a SAFE zero torque is not)
+    if (torques_[i].sample_sequence == sample.sequence) {
+      from_bus(torques_[i], reply);
+    }
+  }
 }
 
-bool InProcessPort::command(const TimedCommand& cmd) {
-  switch (cmd.kind) {
-    case TimedCommand::Kind::kStandby: return controller_.request_mode(Mode::kStandby) == Status::kOk;
-    case TimedCommand::Kind::kStabilize:
-      return controller_.request_mode(Mode::kStabilize) == Status::kOk;
-    case TimedCommand::Kind::kSafe: return controller_.request_mode(Mode::kSafe) == Status::kOk;
-    case TimedCommand::Kind::kReorient:
-      return controller_.request_reorient(cmd.t1_s, cmd.q_B_t1, cmd.q_B_dot_t1) == Status::kOk;
-  }
-  return false;
+bool InProcessPort::command_raw(acs::task::ModeCommandMsg m) {
+  m.counter = ++command_counter_;
+  bus_->push_command(m, kOperatorWriter, clock_.t_ns);
+  exec_->lockstep_cycle();
+  const acs::task::ControllerHealthMsg& h = bus_->latest_health();
+  return h.last_command_counter == m.counter && h.last_command_writer == kOperatorWriter &&
+         h.last_command_status == static_cast<std::uint8_t>(Status::kOk);
 }
+
+bool InProcessPort::command(const TimedCommand& cmd) { return command_raw(to_bus(cmd)); }
 
 }  // namespace acs::sim

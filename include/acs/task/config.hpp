@@ -6,9 +6,13 @@
 // first problem is reported as "file:line:column: key: reason".
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 #include "acs/controller.hpp"
+#include "acs/task/config_schema.hpp"
 
 namespace acs::task {
 
@@ -26,6 +30,14 @@ struct ExecutiveConfig {
   double rate_hz = 10.0;                  // control rate
   double sample_timeout_s = 1.0;          // no valid sample for this long → SAFE
   double max_sample_age_s = 0.5;          // a sample older than this at its tick is stale
+  // Source timestamp ahead of the reception clock by more than this: the sample is refused
+  // (a writer's clock that runs ahead cannot make its samples look fresh forever).
+  double max_clock_ahead_s = 0.5;
+  // A sensor writer whose samples have all been refused (out of order, time not increasing)
+  // for this long is resynchronized: its next valid sample is accepted and its sequence and
+  // time restart from there (counted as a resync). The active sensor writer that has sent no
+  // accepted sample for this long, or that the bus reports gone, yields to another writer.
+  double resync_window_s = 1.0;
   std::uint32_t health_every_cycles = 10; // ControllerHealth every N cycles
   bool mlockall = true;                   // lock memory when permitted
   int realtime_priority = 0;              // SCHED_FIFO priority, 0 = normal scheduling
@@ -45,11 +57,36 @@ struct ConfigError {
   std::uint32_t column = 0;
 };
 
+// The table: one row per key of the file (acs/task/config_schema.hpp). It drives the schema
+// check, the reading, the location of a value validate() rejects and the reference.
+using TaskRow = config::Row<TaskConfig>;
+const TaskRow* task_config_rows(std::size_t& count) noexcept;
+
+// The row whose key sets the controller field `field` (ValidationResult::field), or nullptr:
+// the loader then fails saying that no row maps the field (it never blames another key).
+const TaskRow* task_config_row_for_field(const char* field) noexcept;
+
+// The reference (docs/config-reference.md), generated from the table, as markdown.
+std::string config_reference_markdown();
+// Writes it to `out` (acs_task --print-config-reference); false on a write error.
+bool print_config_reference(std::FILE* out) noexcept;
+
+// Refused before reading: not a regular file (directory, FIFO, device), or larger than this.
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
+
 // Reads and validates the file; on failure `out` is untouched and `err` says why.
 bool load_task_config(const char* path, TaskConfig& out, ConfigError& err) noexcept;
 
 // The same for text already in memory; `source_name` is used in messages.
 bool parse_task_config(const char* text, std::uint32_t length, const char* source_name,
                        TaskConfig& out, ConfigError& err) noexcept;
+
+namespace detail {
+// parse_task_config with another validator in place of acs::validate (tests: the mapping of
+// every field validate() can name, and of a field no row maps).
+using Validator = ValidationResult (*)(const ControllerParams&) noexcept;
+bool parse_task_config_with(const char* text, std::uint32_t length, const char* source_name,
+                            TaskConfig& out, ConfigError& err, Validator validator) noexcept;
+}  // namespace detail
 
 }  // namespace acs::task

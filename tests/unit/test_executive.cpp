@@ -1,0 +1,569 @@
+// The executive as a unit: every gate, timeout, restart and command rule, driven through the
+// in-memory bus with a fake clock (no DDS, no processes). The defects of issue 12 that lived
+// here each have a test below (named in its comment).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "acs/task/convert.hpp"
+#include "acs/task/executive.hpp"
+#include "acs/task/in_memory_bus.hpp"
+#include "acs/task/sample_gate.hpp"
+#ifndef ACS_NO_ALLOC_COUNT
+#include "../support/alloc_counter.hpp"
+#endif
+
+namespace {
+
+using acs::Mode;
+using acs::Quat;
+using acs::Status;
+using acs::Vec3;
+using namespace acs::task;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr std::int64_t kPeriod = 100'000'000;  // 10 Hz
+constexpr WriterId kSensor = 11;
+constexpr WriterId kOther = 12;
+constexpr WriterId kOperator = 21;
+
+class FakeClock final : public Clock {
+ public:
+  std::int64_t monotonic_ns() noexcept override { return t; }
+  std::int64_t t = 1'000'000'000'000;
+};
+
+TaskConfig config() {
+  TaskConfig c;
+  acs::ControllerParams& p = c.controller;
+  p.J_B = Vec3(195.0, 121.0, 189.0).asDiagonal();
+  p.e_B = Vec3(0.25, 0.433012701892219, -0.866025403784439);
+  p.guidance.kind = acs::GuidanceKind::kGroundStation;
+  p.guidance.station_lat_rad = 45.0 * kDeg;
+  p.guidance.station_lon_rad = 60.0 * kDeg;
+  p.torque_limit_B_Nm = Vec3(0.5, 0.4, 0.3);
+  c.executive.rate_hz = 10.0;
+  c.executive.sample_timeout_s = 1.0;
+  c.executive.max_sample_age_s = 0.5;
+  c.executive.max_clock_ahead_s = 0.5;
+  c.executive.resync_window_s = 1.0;
+  return c;
+}
+
+SensorSampleMsg sample(std::uint64_t seq, std::int64_t t_ns) {
+  SensorSampleMsg s;
+  s.sequence = seq;
+  s.t_ns = t_ns;
+  s.omega_BI_B = Vec3(0.0, 0.001, 0.0);
+  s.lambda_IB = Quat(0.670900566645541, -0.077273729904976, -0.1628015368791540,
+                     -0.719316939833235);
+  s.q_B = Vec3(0.0, 0.0, 1.0);
+  s.r_G_m = Vec3(4.0e6, 5.0e6, 2.5e6);
+  s.v_G_m_s = Vec3(-5.0e3, 3.0e3, 4.0e3);
+  s.flags = kSensorOmegaValid | kSensorAttitudeValid | kSensorQBValid | kSensorNavValid;
+  return s;
+}
+
+SensorSampleMsg nan_sample(std::uint64_t seq, std::int64_t t_ns) {
+  SensorSampleMsg s = sample(seq, t_ns);
+  s.omega_BI_B.x() = std::numeric_limits<double>::quiet_NaN();
+  return s;
+}
+
+// An executive on an in-memory bus with a fake clock; the bus's wall clock follows it.
+struct Rig {
+  FakeClock clock;
+  std::unique_ptr<InMemoryBus> bus = std::make_unique<InMemoryBus>();
+  std::unique_ptr<Executive> exec = std::make_unique<Executive>();
+  TorqueCommandMsg torques[InMemoryBus::kCapacity];
+  std::uint64_t seq = 0;
+  std::int64_t t_ns = 0;  // the well-behaved writer's sample time
+  std::uint64_t counter = 0;
+
+  explicit Rig(const TaskConfig& c = config()) {
+    bus->set_wall_time_ns(clock.t);
+    EXPECT_TRUE(exec->init(c, *bus, clock));
+  }
+  void advance(std::int64_t dt) {
+    clock.t += dt;
+    bus->set_wall_time_ns(clock.t);
+  }
+  void push(const SensorSampleMsg& s, WriterId w = kSensor, std::int64_t ahead_ns = 0) {
+    bus->push_sample(s, w, clock.t + ahead_ns);
+  }
+  // One period later, the well-behaved writer's next sample, one lockstep cycle; returns the
+  // torque that answers it (sample_sequence 0 if none did).
+  TorqueCommandMsg good_step(WriterId w = kSensor) {
+    advance(kPeriod);
+    ++seq;
+    t_ns += kPeriod;
+    push(sample(seq, t_ns), w);
+    exec->lockstep_cycle();
+    return answer(seq);
+  }
+  TorqueCommandMsg answer(std::uint64_t s) {
+    TorqueCommandMsg a;
+    const int n = bus->take_torques(torques, InMemoryBus::kCapacity);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_TRUE(torques[i].torque_B_Nm.allFinite());
+      EXPECT_LE(torques[i].torque_B_Nm.cwiseAbs().maxCoeff(), 0.5);
+      if (torques[i].sample_sequence == s && s != 0) {
+        a = torques[i];
+      }
+    }
+    return a;
+  }
+  // Sends a command from `w` (counter: the next one, or the given one) and returns its ack.
+  ControllerHealthMsg command(std::uint8_t kind, WriterId w = kOperator, std::uint64_t c = 0) {
+    ModeCommandMsg m;
+    m.kind = kind;
+    m.counter = c != 0 ? c : ++counter;
+    bus->push_command(m, w, clock.t);
+    exec->lockstep_cycle();
+    const ControllerHealthMsg& h = bus->latest_health();
+    EXPECT_EQ(h.last_command_counter, m.counter);
+    EXPECT_EQ(h.last_command_writer, w);
+    return h;
+  }
+  const TaskHealth& health() const { return exec->health(); }
+};
+
+// ------------------------------------------------------------------------ the ordinary path
+
+TEST(Executive, AnswersEverySampleOfOneWriterInLockstep) {
+  Rig r;
+  for (int i = 0; i < 20; ++i) {
+    const TorqueCommandMsg a = r.good_step();
+    EXPECT_EQ(a.sample_sequence, r.seq);
+    EXPECT_EQ(a.t_ns, r.t_ns);
+    EXPECT_EQ(a.sequence, static_cast<std::uint64_t>(i + 1));
+    EXPECT_EQ(a.mode, static_cast<std::uint8_t>(Mode::kStabilize));
+  }
+  EXPECT_EQ(r.health().cycles, 20u);
+  EXPECT_EQ(r.health().samples_received, 20u);
+  EXPECT_EQ(r.health().samples_missing, 0u);
+  EXPECT_EQ(r.health().sample_writers_seen, 1u);
+  EXPECT_EQ(r.health().torques_published, 20u);
+  EXPECT_TRUE(r.health().link_ok);
+}
+
+TEST(Executive, CountsGapsDuplicatesAndOlderSamples) {
+  Rig r;
+  r.good_step();
+  r.good_step();
+  // A duplicate and an older one are refused; a gap of 3 is counted missing.
+  r.push(sample(r.seq, r.t_ns));
+  r.push(sample(r.seq - 1, r.t_ns + 1));
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().samples_out_of_order, 2u);
+  r.seq += 3;
+  r.good_step();
+  EXPECT_EQ(r.health().samples_missing, 3u);
+  // Time not increasing with a higher sequence.
+  r.push(sample(r.seq + 1, r.t_ns));
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().samples_out_of_order, 3u);
+  EXPECT_EQ(r.health().cycles, 3u);
+}
+
+TEST(Executive, RefusesAConfigurationItCannotSchedule) {
+  // Issue 12 defect 4: rate_hz below ~1.1e-10 overflowed the int64 period and the loop
+  // published ~49 000 zero torques per second.
+  for (const double rate : {1e-10, 0.0, -1.0, 1e6, std::numeric_limits<double>::quiet_NaN()}) {
+    TaskConfig c = config();
+    c.executive.rate_hz = rate;
+    FakeClock clock;
+    InMemoryBus bus;
+    Executive exec;
+    EXPECT_FALSE(exec.init(c, bus, clock)) << rate;
+  }
+  TaskConfig c = config();
+  c.executive.sample_timeout_s = 0.01;  // shorter than a period
+  FakeClock clock;
+  InMemoryBus bus;
+  Executive exec;
+  EXPECT_FALSE(exec.init(c, bus, clock));
+}
+
+// -------------------------------------------------------- defect 1: one sample locks it out
+
+// Issue 12 defect 1: one sample with sequence 2^64−1 and time 9e18 from another writer made
+// every later sample of the real publisher "out of order" and the missing counter wrapped.
+TEST(Executive, ASampleFromAnotherWriterCannotLockTheRealOneOut) {
+  for (const bool nan_data : {true, false}) {
+    Rig r;
+    r.good_step();
+    const SensorSampleMsg evil = nan_data ? nan_sample(~0ULL, 9'000'000'000'000'000'000LL)
+                                          : sample(~0ULL, 9'000'000'000'000'000'000LL);
+    r.push(evil, kOther);
+    r.exec->lockstep_cycle();
+    for (int i = 0; i < 10; ++i) {
+      EXPECT_EQ(r.good_step().sample_sequence, r.seq) << "nan " << nan_data << " step " << i;
+    }
+    EXPECT_EQ(r.health().samples_other_writer, 1u);
+    EXPECT_EQ(r.health().samples_missing, 0u);
+    EXPECT_EQ(r.health().sample_writers_seen, 2u);
+    EXPECT_EQ(r.health().cycles, 11u);
+    EXPECT_EQ(r.exec->controller().mode(), Mode::kStabilize);
+  }
+}
+
+// The same sample from the real writer itself (a glitching sensor clock): with bad data it
+// moves nothing; with valid data it is used, and the stream resynchronizes within the window.
+TEST(Executive, AGlitchOfTheWritersOwnSequenceResynchronizesWithinTheWindow) {
+  {
+    Rig r;
+    r.good_step();
+    r.push(nan_sample(~0ULL, 9'000'000'000'000'000'000LL));
+    r.exec->lockstep_cycle();
+    EXPECT_EQ(r.health().samples_rejected, 1u);
+    EXPECT_EQ(r.good_step().sample_sequence, r.seq);  // at once: the stream did not advance
+    EXPECT_EQ(r.health().samples_missing, 0u);
+    EXPECT_EQ(r.health().resyncs, 0u);
+  }
+  {
+    Rig r;
+    r.good_step();
+    r.push(sample(~0ULL, 9'000'000'000'000'000'000LL));
+    r.exec->lockstep_cycle();  // valid data: used
+    int refused = 0;
+    while (r.good_step().sample_sequence != r.seq) {
+      ++refused;
+      ASSERT_LT(refused, 100);
+    }
+    // Refused for the resync window (1 s = 10 periods) at most, then resynchronized.
+    EXPECT_LE(refused, 11);
+    EXPECT_GE(refused, 9);
+    EXPECT_EQ(r.health().resyncs, 1u);
+    EXPECT_EQ(r.health().samples_missing, 0u);  // no wrap-around: a jump, not a gap
+    EXPECT_EQ(r.health().sequence_jumps, 1u);
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_EQ(r.good_step().sample_sequence, r.seq);
+    }
+  }
+}
+
+TEST(Executive, RealtimeDoesNotStayInSafeAfterAGlitch) {
+  // In realtime the task stayed in SAFE indefinitely after the glitch.
+  Rig r;
+  std::int64_t wake = r.clock.t;
+  auto tick = [&](const SensorSampleMsg* s, WriterId w) {
+    r.advance(kPeriod);
+    wake += kPeriod;
+    if (s != nullptr) {
+      r.push(*s, w);
+    }
+    r.exec->realtime_tick(wake);
+  };
+  for (int i = 0; i < 5; ++i) {
+    ++r.seq;
+    r.t_ns += kPeriod;
+    const SensorSampleMsg s = sample(r.seq, r.t_ns);
+    tick(&s, kSensor);
+  }
+  const SensorSampleMsg evil = sample(~0ULL, 9'000'000'000'000'000'000LL);
+  tick(&evil, kSensor);
+  int ticks_until_ok = 0;
+  std::uint64_t cycles_before = r.health().cycles;
+  while (true) {
+    ++r.seq;
+    r.t_ns += kPeriod;
+    const SensorSampleMsg s = sample(r.seq, r.t_ns);
+    tick(&s, kSensor);
+    ++ticks_until_ok;
+    if (r.health().cycles > cycles_before) {
+      break;
+    }
+    ASSERT_LT(ticks_until_ok, 100);
+  }
+  EXPECT_LE(ticks_until_ok, 11);
+  EXPECT_EQ(r.health().resyncs, 1u);
+  EXPECT_LT(r.health().samples_missing, 100u);
+}
+
+// ------------------------------------------------------------- writers: two at once, switch
+
+TEST(Executive, TwoWritersAtOnceTheFirstIsUsedAndTheOtherCounted) {
+  Rig r;
+  for (int i = 0; i < 30; ++i) {
+    r.advance(kPeriod);
+    ++r.seq;
+    r.t_ns += kPeriod;
+    r.push(sample(r.seq, r.t_ns), kSensor);
+    r.push(sample(1000 + r.seq, r.t_ns + 7), kOther);  // a well-formed competitor
+    r.exec->lockstep_cycle();
+    EXPECT_EQ(r.answer(r.seq).sample_sequence, r.seq);
+  }
+  EXPECT_EQ(r.health().cycles, 30u);
+  EXPECT_EQ(r.health().samples_other_writer, 30u);
+  EXPECT_EQ(r.health().sample_writers_seen, 2u);
+  EXPECT_EQ(r.health().sample_writer_switches, 0u);
+  EXPECT_EQ(r.exec->sample_gate().active_writer(), kSensor);
+}
+
+TEST(Executive, RealtimeAnswersTheActiveWriterWhenACompetitorSendsLast) {
+  Rig r;
+  std::int64_t wake = r.clock.t;
+  for (int i = 0; i < 10; ++i) {
+    r.advance(kPeriod);
+    wake += kPeriod;
+    ++r.seq;
+    r.t_ns += kPeriod;
+    r.push(sample(r.seq, r.t_ns), kSensor);
+    r.push(sample(r.seq, r.t_ns), kOther);  // newest in the batch, refused
+    r.exec->realtime_tick(wake);
+    EXPECT_EQ(r.answer(r.seq).sample_sequence, r.seq);
+  }
+  EXPECT_EQ(r.health().cycles, 10u);
+  EXPECT_EQ(r.health().samples_other_writer, 10u);
+}
+
+// Issue 12 defect 2: any sample with sequence 1 called Controller::restart() and returned to
+// initial_mode, overriding the operator. A new writer (a restarted sensor process) now takes
+// over when the old one has gone or fallen silent, and the commanded mode stays.
+TEST(Executive, ASensorRestartKeepsTheOperatorsMode) {
+  for (const std::uint8_t kind : {kCommandStandby, kCommandSafe}) {
+    for (const bool old_gone : {true, false}) {
+      Rig r;
+      for (int i = 0; i < 5; ++i) r.good_step();
+      EXPECT_EQ(r.command(kind).last_command_status, 0);
+      const Mode want = kind == kCommandStandby ? Mode::kStandby : Mode::kSafe;
+      if (old_gone) {
+        r.bus->disconnect_writer(kSensor);  // the old process ended: the bus says so
+      } else {
+        r.advance(1'200'000'000);  // it fell silent for longer than the window
+      }
+      // The restarted sensor: a new writer, sequence 1, its clock at 0.
+      r.seq = 0;
+      r.t_ns = 0;
+      const TorqueCommandMsg a = r.good_step(kOther);
+      EXPECT_EQ(a.sample_sequence, 1u);
+      EXPECT_EQ(r.health().sample_writer_switches, 1u);
+      EXPECT_EQ(r.exec->controller().mode(), want);
+      EXPECT_EQ(r.exec->controller().commanded_mode(), want);
+      for (int i = 0; i < 10; ++i) r.good_step(kOther);
+      EXPECT_EQ(r.exec->controller().mode(), want);
+    }
+  }
+}
+
+TEST(Executive, ASensorRestartReplansAReorientWhoseT1IsAhead) {
+  Rig r;
+  for (int i = 0; i < 5; ++i) r.good_step();
+  ModeCommandMsg m;
+  m.kind = kCommandReorient;
+  m.counter = ++r.counter;
+  m.t1_s = 300.0;
+  m.q_B_t1 = Vec3(1.0, 1.0, 0.0).normalized();
+  m.q_B_dot_t1 = Vec3::Zero();
+  r.bus->push_command(m, kOperator, r.clock.t);
+  r.exec->lockstep_cycle();
+  ASSERT_EQ(r.bus->latest_health().last_command_status, 0);
+  r.good_step();
+  ASSERT_TRUE(r.exec->controller().plan().valid());
+  const std::uint64_t built = r.exec->controller().counters().plans_built;
+  r.bus->disconnect_writer(kSensor);
+  r.seq = 0;
+  r.t_ns = 10'000'000'000;  // the new stream's clock: t1 = 300 s is ahead
+  r.good_step(kOther);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kReorient);
+  EXPECT_TRUE(r.exec->controller().plan().valid());
+  EXPECT_EQ(r.exec->controller().counters().plans_built, built + 1);
+  EXPECT_NEAR(r.exec->controller().plan().t0_s(), 10.1, 1e-9);
+}
+
+TEST(Executive, SequenceOneAloneIsNoRestartButTheExplicitFlagIs) {
+  Rig r;
+  for (int i = 0; i < 5; ++i) r.good_step();
+  r.push(sample(1, 100));  // "sequence 1" from the same writer: out of order
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().samples_out_of_order, 1u);
+  EXPECT_EQ(r.health().stream_restarts, 0u);
+  ASSERT_EQ(r.command(kCommandStandby).last_command_status, 0);
+  SensorSampleMsg s = sample(1, 100);
+  s.flags |= kSensorStreamRestart;
+  r.advance(kPeriod);
+  r.push(s);
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.answer(1).sample_sequence, 1u);
+  EXPECT_EQ(r.health().stream_restarts, 1u);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kStandby);  // the operator's mode stays
+  // An explicit restart with bad data is not honoured.
+  SensorSampleMsg bad = nan_sample(1, 50);
+  bad.flags |= kSensorStreamRestart;
+  r.advance(kPeriod);
+  r.push(bad);
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().stream_restarts, 1u);
+  r.advance(kPeriod);
+  r.push(sample(2, 200));  // the stream continues from the honoured restart
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.answer(2).sample_sequence, 2u);
+}
+
+// ------------------------------------------------------------------------ defect 10: clocks
+
+// Issue 12 defect 10: a source timestamp in the future always counted as fresh.
+TEST(Executive, ASourceClockAheadOfTheReceptionClockIsRefused) {
+  Rig r;
+  r.good_step();
+  r.advance(kPeriod);
+  r.push(sample(++r.seq, r.t_ns += kPeriod), kSensor, 600'000'000);  // 0.6 s ahead > 0.5 s
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().samples_ahead, 1u);
+  EXPECT_EQ(r.answer(r.seq).sample_sequence, 0u);
+  r.advance(kPeriod);
+  r.push(sample(++r.seq, r.t_ns += kPeriod), kSensor, 400'000'000);  // within the bound
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.answer(r.seq).sample_sequence, r.seq);
+  EXPECT_EQ(r.health().samples_missing, 0u);  // the refused one was seen, not missing
+}
+
+TEST(Executive, RealtimeRefusesASampleOlderThanItsMaximumAge) {
+  Rig r;
+  r.advance(kPeriod);
+  r.push(sample(1, 100), kSensor, -600'000'000);  // written 0.6 s ago
+  r.exec->realtime_tick(r.clock.t);
+  EXPECT_EQ(r.health().cycles, 0u);
+  EXPECT_EQ(r.health().samples_stale, 1u);
+  r.advance(kPeriod);
+  r.push(sample(2, 200), kSensor, -100'000'000);
+  r.exec->realtime_tick(r.clock.t);
+  EXPECT_EQ(r.health().cycles, 1u);
+}
+
+// --------------------------------------------------------------------------- link timeouts
+
+TEST(Executive, StartUpTimeoutIsNotALinkLossAndALossIsCountedOnce) {
+  Rig r;
+  r.advance(1'100'000'000);
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().startup_timeouts, 1u);
+  EXPECT_EQ(r.health().link_losses, 0u);
+  EXPECT_FALSE(r.health().link_ok);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kSafe);  // latched by the timeout
+  TorqueCommandMsg zero[InMemoryBus::kCapacity];
+  const int n = r.bus->take_torques(zero, InMemoryBus::kCapacity);
+  ASSERT_GE(n, 1);
+  EXPECT_EQ(zero[n - 1].torque_B_Nm, Vec3::Zero());
+  EXPECT_EQ(zero[n - 1].mode, static_cast<std::uint8_t>(Mode::kSafe));
+  for (int i = 0; i < 10; ++i) r.good_step();
+  EXPECT_TRUE(r.health().link_ok);
+  r.advance(1'100'000'000);
+  r.exec->lockstep_cycle();
+  r.advance(1'100'000'000);
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().link_losses, 1u);  // once per loss
+  EXPECT_EQ(r.health().startup_timeouts, 1u);
+  for (int i = 0; i < 10; ++i) r.good_step();
+  EXPECT_TRUE(r.health().link_ok);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kStabilize);  // recovered
+}
+
+// --------------------------------------------------------------------- commands per writer
+
+// Issue 12 defect 5: the ModeCommand counter was one global, never reset: a restarted
+// operator was refused as a repeat, and one command with counter 2^64−1 locked every
+// operator out for good.
+TEST(Executive, CommandCountersArePerWriterAndNoneLocksAnotherOut) {
+  Rig r;
+  r.good_step();
+  ControllerHealthMsg h = r.command(kCommandStandby, kOperator, ~0ULL);
+  EXPECT_EQ(h.last_command_status, 0);
+  // A new operator writer (a restarted console or simulator) starts fresh at counter 1.
+  h = r.command(kCommandStabilize, kOther, 1);
+  EXPECT_EQ(h.last_command_status, 0);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kStabilize);
+  // A repeat from the same writer is refused and acknowledged as such.
+  h = r.command(kCommandStandby, kOther, 1);
+  EXPECT_EQ(h.last_command_status, static_cast<std::uint8_t>(Status::kRepeatedCommand));
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kStabilize);
+  h = r.command(kCommandStandby, kOther, 2);
+  EXPECT_EQ(h.last_command_status, 0);
+  EXPECT_EQ(r.health().commands_accepted, 3u);
+  EXPECT_EQ(r.health().commands_replayed, 1u);
+  EXPECT_EQ(r.health().command_writers_seen, 2u);
+  // A refused command (unknown kind) is acknowledged with its status, not as accepted.
+  h = r.command(99, kOther, 3);
+  EXPECT_EQ(h.last_command_status, static_cast<std::uint8_t>(Status::kBadMode));
+  EXPECT_EQ(r.health().commands_rejected, 1u);
+}
+
+TEST(Executive, ManyOperatorWritersReuseSlotsWithoutLockingAnyoneOut) {
+  Rig r;
+  for (WriterId w = 100; w < 100 + 3 * CommandGate::kMaxWriters; ++w) {
+    EXPECT_EQ(r.command(kCommandStabilize, w, 5).last_command_status, 0) << w;
+  }
+  EXPECT_EQ(r.command(kCommandStandby, 100, 6).last_command_status, 0);
+  EXPECT_EQ(r.health().commands_replayed, 0u);
+}
+
+// ------------------------------------------------------------------- any prefix, then a good writer
+
+// The property the fuzzer checks on every input, here over seeded random prefixes: whatever
+// several writers sent before (wrapping sequences, far-future and backward times, bad data,
+// restarts), a well-behaved writer that starts afterwards is used within the resync window
+// (plus one period), and every torque is finite and within its limits.
+TEST(Executive, AWellBehavedWriterIsUsedWithinTheWindowAfterAnyPrefix) {
+  std::mt19937_64 rng(12345);
+  for (int trial = 0; trial < 200; ++trial) {
+    Rig r;
+    const int prefix = static_cast<int>(rng() % 60);
+    for (int i = 0; i < prefix; ++i) {
+      const WriterId w = 1 + rng() % 5;
+      const std::uint64_t choice = rng() % 6;
+      const std::uint64_t seq = choice == 0 ? ~0ULL - rng() % 3 : rng() % 1000;
+      const std::int64_t t = choice == 1   ? std::numeric_limits<std::int64_t>::max() - 1
+                             : choice == 2 ? -static_cast<std::int64_t>(rng() % 1'000'000'000)
+                                           : static_cast<std::int64_t>(rng() % 100'000'000'000);
+      SensorSampleMsg s = choice == 3 ? nan_sample(seq, t) : sample(seq, t);
+      if (rng() % 8 == 0) s.flags |= kSensorStreamRestart;
+      r.push(s, w, static_cast<std::int64_t>(rng() % 3) * 400'000'000 - 400'000'000);
+      if (rng() % 3 == 0) r.exec->lockstep_cycle();
+      if (rng() % 4 == 0) r.advance(static_cast<std::int64_t>(rng() % kPeriod));
+      if (rng() % 10 == 0) {
+        ModeCommandMsg m;
+        m.kind = static_cast<std::uint8_t>(rng() % 4);
+        m.counter = rng() % 2 == 0 ? ~0ULL : rng() % 10;
+        r.bus->push_command(m, 50 + rng() % 3, r.clock.t);
+      }
+    }
+    r.exec->lockstep_cycle();
+    r.answer(0);
+    // The writers of the prefix fall silent; the good one starts from sequence 1, time 0.
+    r.seq = 0;
+    r.t_ns = 0;
+    int refused = 0;
+    while (r.good_step(77).sample_sequence != r.seq) {
+      ++refused;
+      ASSERT_LE(refused, 11) << "trial " << trial;
+    }
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(r.good_step(77).sample_sequence, r.seq) << "trial " << trial;
+    }
+  }
+}
+
+#ifndef ACS_NO_ALLOC_COUNT
+TEST(Executive, NoHeapAfterInit) {
+  Rig r;
+  for (int i = 0; i < 50; ++i) r.good_step();
+  acs::test::start_counting_allocations();
+  for (int i = 0; i < 5000; ++i) {
+    r.good_step();
+    if (i % 100 == 0) {
+      r.push(sample(~0ULL, 5), kOther);
+      r.command(kCommandStabilize);
+    }
+  }
+  r.advance(2'000'000'000);
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(acs::test::stop_counting_allocations(), 0u);
+}
+#endif
+
+}  // namespace
