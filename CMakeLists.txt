@@ -48,9 +48,11 @@ if(ACS_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "ACS_BUILD_FUZZ needs clang (CXX=clang++-14; see tests/fuzz/run.sh)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  # -fno-sanitize=vptr: as for ACS_SANITIZE above (the flight code has no RTTI; a harness that
+  # holds a flight class with virtual functions, such as the in-memory bus, would need it).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

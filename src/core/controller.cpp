@@ -69,19 +69,41 @@ ValidationResult validate(const ControllerParams& p) noexcept {
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 1e-9 * j_scale)) {
     return bad(Status::kBadInertia, "J_B");
   }
+  // A rigid body: every principal moment within [1e-4, 1e6] kg·m² (a CubeSat to a space
+  // station; below it the dynamics are stiff enough to stall any integrator) and the
+  // triangle inequality J1 <= J2 + J3 of the moments (the task loader's bounds agree).
+  {
+    const Vec3 moments = eig.eigenvalues();  // ascending
+    if (!(moments.x() >= 1e-4 && moments.z() <= 1e6) ||
+        moments.z() > moments.x() + moments.y() + 1e-9 * moments.z()) {
+      return bad(Status::kBadInertia, "J_B");
+    }
+  }
   if (!is_unit(p.e_B, 1e-6)) {
     return bad(all_finite(p.e_B) ? Status::kNotUnit : Status::kNonFinite, "e_B");
   }
-  if (!all_positive(p.stabilization.k1)) return bad(Status::kBadGain, "stabilization.k1");
-  if (!all_positive(p.stabilization.k2)) return bad(Status::kBadGain, "stabilization.k2");
+  // Gains: > 0 and at most 100 (k1 in 1/s², k2 in 1/s: ωn <= 10 rad/s, beyond what a
+  // sampled attitude loop can follow at the executive's 1 kHz limit).
+  const auto gains_ok = [](const Vec3& k) noexcept {
+    return all_positive(k) && k.maxCoeff() <= 100.0;
+  };
+  if (!gains_ok(p.stabilization.k1)) return bad(Status::kBadGain, "stabilization.k1");
+  if (!gains_ok(p.stabilization.k2)) return bad(Status::kBadGain, "stabilization.k2");
   if (p.law != StabilizationLaw::kVectorModel && p.law != StabilizationLaw::kLyapunov) {
     return bad(Status::kBadMode, "law");
   }
-  if (!all_positive(p.tracking.k1)) return bad(Status::kBadGain, "tracking.k1");
-  if (!all_positive(p.tracking.k2)) return bad(Status::kBadGain, "tracking.k2");
-  if (!all_positive(p.torque_limit_B_Nm)) return bad(Status::kBadLimit, "torque_limit_B_Nm");
-  if (!non_negative(p.spin_damping_per_s)) return bad(Status::kBadGain, "spin_damping_per_s");
-  if (!non_negative(p.safe_rate_gain_per_s)) return bad(Status::kBadGain, "safe_rate_gain_per_s");
+  if (!gains_ok(p.tracking.k1)) return bad(Status::kBadGain, "tracking.k1");
+  if (!gains_ok(p.tracking.k2)) return bad(Status::kBadGain, "tracking.k2");
+  // Per-axis torque limit in (0, 1e4] N·m: reaction wheels to the largest CMGs.
+  if (!(all_positive(p.torque_limit_B_Nm) && p.torque_limit_B_Nm.maxCoeff() <= 1e4)) {
+    return bad(Status::kBadLimit, "torque_limit_B_Nm");
+  }
+  if (!(non_negative(p.spin_damping_per_s) && p.spin_damping_per_s <= 100.0)) {
+    return bad(Status::kBadGain, "spin_damping_per_s");
+  }
+  if (!(non_negative(p.safe_rate_gain_per_s) && p.safe_rate_gain_per_s <= 100.0)) {
+    return bad(Status::kBadGain, "safe_rate_gain_per_s");
+  }
 
   const GuidanceParams& g = p.guidance;
   if (g.kind != GuidanceKind::kInertialDirection && g.kind != GuidanceKind::kGroundStation) {
@@ -103,10 +125,15 @@ ValidationResult validate(const ControllerParams& p) noexcept {
   if (!(std::isfinite(g.earth.rate_rad_s) && std::fabs(g.earth.rate_rad_s) < 1e-3)) {
     return bad(Status::kBadGuidance, "guidance.earth.rate_rad_s");
   }
-  if (!std::isfinite(g.earth.theta0_rad)) {
+  // An angle: |θ0| <= 2π (one turn either way; 1e-12 relative for 360° converted to rad).
+  if (!(std::isfinite(g.earth.theta0_rad) &&
+        std::fabs(g.earth.theta0_rad) <= 2.0 * kPi * (1.0 + 1e-12))) {
     return bad(Status::kBadGuidance, "guidance.earth.theta0_rad");
   }
-  if (!positive(g.min_range_m)) return bad(Status::kBadLimit, "guidance.min_range_m");
+  // [1 m, 100 km]: below the altitude of any orbit, above the numerical noise of a range.
+  if (!(g.min_range_m >= 1.0 && g.min_range_m <= 1e5)) {
+    return bad(Status::kBadLimit, "guidance.min_range_m");
+  }
 
   const PlannerLimits& pl = p.planner;
   if (!(positive(pl.delta_min) && pl.delta_min < 1.0)) {
@@ -175,14 +202,39 @@ void Controller::reset_state() noexcept {
   have_nav_ = false;
   have_hold_torque_ = false;
   reorient_pending_ = false;
+  resume_pending_ = false;
   plan_.clear();
   hold_goal_B_ = p_.e_B;
 }
 
-void Controller::restart() noexcept {
-  if (configured_) {
-    reset_state();
+void Controller::resume_stream() noexcept {
+  if (!configured_) {
+    return;
   }
+  // The sample clock may start again: forget everything tied to the old stream's time.
+  have_last_time_ = false;
+  last_t_ns_ = 0;
+  have_nav_ = false;
+  have_hold_torque_ = false;
+  escape_latched_ = false;
+  valid_streak_ = 0;  // the new stream proves itself before a latched SAFE is left
+  // The commanded mode, the fault latch and the invalid streak stay. A manoeuvre already
+  // planned is decided at the next step, on the new stream's time (apply_stream_resume).
+  resume_pending_ = commanded_ == Mode::kReorient && plan_.valid() && !reorient_pending_;
+}
+
+void Controller::apply_stream_resume(double t_s) noexcept {
+  resume_pending_ = false;
+  if (plan_.t1_s() - t_s >= p_.planner.min_duration_s) {
+    // t1 still ahead: replan from the state measured now to the same terminal conditions.
+    pending_t1_s_ = plan_.t1_s();
+    pending_q_B_t1_ = plan_.boundary().q_B_t1;
+    pending_q_B_dot_t1_ = plan_.boundary().q_B_dot_t1;
+    reorient_pending_ = true;
+  } else {
+    plan_.clear();  // t1 passed (or too close to plan): hold q_B(t1)
+  }
+  ++counters_.stream_resumes;
 }
 
 void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
@@ -224,7 +276,7 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
     }
   }
   if (in.nav_valid) {
-    if (!all_finite(in.r_G_m) || !all_finite(in.v_G_m_s)) {
+    if (!all_finite(in.r_G_m, in.v_G_m_s)) {
       note(Status::kNonFinite);
     } else {
       const double r = in.r_G_m.norm();
@@ -274,7 +326,9 @@ Status Controller::pointing_state(const Sanitized& s, VectorState& vs,
   } else {
     inertial_guidance(p_.guidance.q_I, s.lambda_IB, g);
   }
-  vs = vector_state(g.lambda_RB, s.omega_BI_B, g.frame, g.target);
+  // Both guidance kinds give a frame turning at a constant rate about its z axis (G at the
+  // Earth rate, I at none).
+  vector_state_z_spin(g.lambda_RB, s.omega_BI_B, g.frame.omega_RI_R.z(), g.target, vs);
   if (p_.use_measured_q_B) {
     replace_body_direction(vs, s.q_B_meas);
   }
@@ -296,7 +350,11 @@ Vec3 Controller::stabilize_goal(const VectorState& vs, const Vec3& goal_B, Statu
   const double cone = p_.antipodal_cone_rad;
   Vec3 target = goal_B;
   if (cone > 0.0) {
-    const double ang = angle_between(vs.q_B, goal_B);
+    // Only the side of a threshold matters here (step() computes the angle itself, for psi):
+    // the atan2 is left to the rare steps within 1e-12 rad of it. Stand-in angles π and 0
+    // give the same decisions as the true one on their side.
+    const int side = angle_side(vs.q_B, goal_B, escape_latched_ ? kPi - 2.0 * cone : kPi - cone);
+    const double ang = side > 0 ? kPi : (side < 0 ? 0.0 : angle_between(vs.q_B, goal_B));
     if (!escape_latched_ && ang > kPi - cone) {
       escape_latched_ = true;
       Vec3 n = perpendicular_part(goal_B, vs.q_B_dot);
@@ -352,15 +410,22 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
 
   Sanitized s;
   sanitize(in, s);
-  if (s.first_error != Status::kTimeNotIncreasing) {
-    have_last_time_ = true;
-    last_t_ns_ = in.t_ns;
-  }
 
   VectorState vs;
   double range_m = 0.0;
   const Status pst = pointing_state(s, vs, range_m);
   const bool pointing_ok = pst == Status::kOk;
+  // The sample time advances only with a sample this step can use (the one the counters do
+  // not call rejected): a rejected sample with a far-future time must not make every later
+  // good sample "time not increasing".
+  const bool usable = pointing_ok || (!is_pointing_mode(commanded_) && s.first_error == Status::kOk);
+  if (usable) {
+    have_last_time_ = true;
+    last_t_ns_ = in.t_ns;
+    if (resume_pending_) {
+      apply_stream_resume(s.t_s);
+    }
+  }
 
   // Fault management: latch SAFE after consecutive unusable steps, recover after good ones.
   if (is_pointing_mode(commanded_)) {
@@ -467,7 +532,9 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
       have_hold_torque_ = all_finite(torque);
       hold_torque_B_Nm_ = have_hold_torque_ ? torque : Vec3::Zero();
       out.mu_B = mu;
-      out.u_B = virtual_control(vs.q_B, mu);
+      if (!use_lyapunov) {
+        out.u_B = virtual_control(vs.q_B, mu);  // the Lyapunov law has none: zero
+      }
       break;
     }
   }

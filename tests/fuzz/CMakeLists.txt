@@ -35,8 +35,8 @@ acs_add_fuzzer(fuzz_controller_step SOURCES fuzz_controller_step.cpp
   LIBS acs::core acs::task_config)
 acs_add_fuzzer(fuzz_planner SOURCES fuzz_planner.cpp
   LIBS acs::core acs::task_config)
-acs_add_fuzzer(fuzz_sample_validation SOURCES fuzz_sample_validation.cpp
-  LIBS acs::task_dds)
+acs_add_fuzzer(fuzz_executive SOURCES fuzz_executive.cpp
+  LIBS acs::task_exec acs::task_config)
 acs_add_fuzzer(fuzz_task_config SOURCES fuzz_task_config.cpp
   LIBS acs::task_config)
 acs_add_fuzzer(fuzz_scenario_loader SOURCES fuzz_scenario_loader.cpp

@@ -10,7 +10,8 @@
 //   * for limits that Controller validate() would accept (delta_min in (0,1), durations
 //     0 < min < max, unit_tol in (0, 0.1], max_rate > 0) and an accepted plan: evaluate() at
 //     t0, t1 and 16 fuzzed times in [t0, t1] returns kOk with finite x, ẋ, τ, q̂, dq̂/dt, û,
-//     ‖q̂‖ = 1 within 1e-12, ‖x‖ >= delta_min (1e-9 relative);
+//     ‖q̂‖ = 1 within 1e-12, ‖x‖ >= delta_min (1e-9 relative), ‖x‖ >= the plan's reported
+//     delta_min() (1e-9 relative and tol_q below: the minimum is exact);
 //     q̂(t0) = q0/‖q0‖ and q̂(t1) = q1/‖q1‖ within tol_q, dq̂/dt at both ends equal to the
 //     given rates (radial part removed) within tol_v, where with R = ‖q̇0‖ + ‖q̇1‖ + π/T,
 //     T = t1 − t0 and u = ulp(max(|t0|, |t1|)):
@@ -178,6 +179,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(finite_point(p));
     FUZZ_CHECK(std::fabs(p.qhat_B.norm() - 1.0) <= 1e-12);
     FUZZ_CHECK(p.delta >= lim.delta_min * (1.0 - 1e-9));
+    // The reported minimum is exact: no point of the plan is below it (beyond rounding).
+    FUZZ_CHECK(p.delta >= plan.delta_min() * (1.0 - 1e-9) - tol_q);
     return p;
   };
   const PlanPoint a = check_point(bc.t0_s);

@@ -4,8 +4,10 @@
 //
 // Properties (abort on violation), for every input:
 //   * no exception leaves the API (the loader throws internally; a leak aborts here);
-//   * accepted ⇒ a usable scenario: a non-empty name, duration_s >= control period > 0,
-//     the controller configuration accepted by validate(), commands in time order;
+//   * accepted ⇒ a usable scenario: a non-empty name, duration_s >= control period > 0 and
+//     at most 1e7 periods, the controller configuration accepted by validate(), commands in
+//     time order, every sensor rate <= 1 kHz, integrator max_step_s >= 1 ms and tolerances
+//     >= 1e-15 (the bounds of docs/scenario-reference.md that keep a run finite);
 //   * refused ⇒ a non-empty message without control characters, at most two lines, whose
 //     last line is the scenario's own:
 //     "fuzz.toml:LINE:COLUMN: key: reason" (LINE, COLUMN >= 1, a non-empty reason) or
@@ -90,6 +92,14 @@ void check_spec(const sim::ScenarioSpec& s) {
   FUZZ_CHECK(validate(s.task.controller).status == Status::kOk);
   FUZZ_CHECK(s.sim.control_period_s > 0.0 && std::isfinite(s.sim.control_period_s));
   FUZZ_CHECK(std::isfinite(s.sim.duration_s) && s.sim.duration_s >= s.sim.control_period_s);
+  FUZZ_CHECK(s.sim.duration_s <= 1e7 * s.sim.control_period_s * (1.0 + 1e-9));
+  const sim::SensorConfig& sc = s.sim.sensors;
+  for (double rate : {sc.gyro.timing.rate_hz, sc.star_tracker.timing.rate_hz,
+                      sc.direction.timing.rate_hz, sc.navigation.timing.rate_hz}) {
+    FUZZ_CHECK(rate >= 0.0 && rate <= 1000.0);
+  }
+  FUZZ_CHECK(s.sim.plant.max_step_s >= 1e-3 && s.sim.plant.abs_tol >= 1e-15 &&
+             s.sim.plant.rel_tol >= 1e-14);
   for (std::size_t i = 1; i < s.sim.commands.size(); ++i) {
     FUZZ_CHECK(s.sim.commands[i - 1].t_s <= s.sim.commands[i].t_s);
   }

@@ -4,10 +4,12 @@
 //
 // Properties (abort on violation), for every input:
 //   * accepted ⇒ the controller's validate() accepts the parameter set, and the executive and
-//     DDS values are inside the ranges the loader documents (rate_hz in (0, 10000],
-//     0 < max_sample_age_s <= sample_timeout_s <= 3600, health_every_cycles >= 1,
-//     realtime_priority in [0, 99], domain_id <= 232, history_depth in [1, 1000], deadline
-//     and lease in (0, 3600]);
+//     DDS values are inside the ranges the loader's table states (docs/config-reference.md:
+//     rate_hz in [0.1, 1000], 1/rate_hz <= max_sample_age_s <= sample_timeout_s <= 3600,
+//     sample_timeout_s >= 2/rate_hz, max_clock_ahead_s in [0.001, 60], resync_window_s in
+//     [2/rate_hz, 10], health_every_cycles >= 1, realtime_priority in [0, 99],
+//     domain_id <= 230, history_depth in [1, 1000], deadline and lease in
+//     [3/rate_hz, 3600]);
 //   * refused ⇒ `out` is untouched, and the message has the documented form
 //     "fuzz.toml:LINE:COLUMN: key: reason" with LINE, COLUMN >= 1 equal to err.line and
 //     err.column, a key (empty for the quoted key "") and a non-empty reason (cut at
@@ -19,7 +21,7 @@
 #include <string>
 
 #include "fuzz_common.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 using namespace acs;
 
@@ -70,16 +72,20 @@ void check_error(const task::ConfigError& err) {
 void check_config(const task::TaskConfig& c) {
   FUZZ_CHECK(validate(c.controller).status == Status::kOk);
   const task::ExecutiveConfig& e = c.executive;
-  FUZZ_CHECK(e.rate_hz > 0.0 && e.rate_hz <= 10000.0);
-  FUZZ_CHECK(e.max_sample_age_s > 0.0 && e.max_sample_age_s <= e.sample_timeout_s);
-  FUZZ_CHECK(e.sample_timeout_s <= 3600.0);
+  // The loader compares relative bounds to 1e-12 (a computed bound, a decimal value).
+  const double period = (1.0 - 1e-9) / e.rate_hz;
+  FUZZ_CHECK(e.rate_hz >= 0.1 && e.rate_hz <= 1000.0);
+  FUZZ_CHECK(e.max_sample_age_s >= period && e.max_sample_age_s <= e.sample_timeout_s * (1.0 + 1e-9));
+  FUZZ_CHECK(e.sample_timeout_s >= 2.0 * period && e.sample_timeout_s <= 3600.0);
+  FUZZ_CHECK(e.max_clock_ahead_s >= 0.001 && e.max_clock_ahead_s <= 60.0);
+  FUZZ_CHECK(e.resync_window_s >= 2.0 * period && e.resync_window_s <= 10.0);
   FUZZ_CHECK(e.health_every_cycles >= 1);
   FUZZ_CHECK(e.realtime_priority >= 0 && e.realtime_priority <= 99);
   const task::DdsConfig& d = c.dds;
-  FUZZ_CHECK(d.domain_id <= 232);
+  FUZZ_CHECK(d.domain_id <= 230);
   FUZZ_CHECK(d.history_depth >= 1 && d.history_depth <= 1000);
-  FUZZ_CHECK(d.deadline_s > 0.0 && d.deadline_s <= 3600.0);
-  FUZZ_CHECK(d.liveliness_lease_s > 0.0 && d.liveliness_lease_s <= 3600.0);
+  FUZZ_CHECK(d.deadline_s >= 3.0 * period && d.deadline_s <= 3600.0);
+  FUZZ_CHECK(d.liveliness_lease_s >= 3.0 * period && d.liveliness_lease_s <= 3600.0);
   FUZZ_CHECK(d.reliability == task::Reliability::kBestEffort ||
              d.reliability == task::Reliability::kReliable);
 }
@@ -87,8 +93,8 @@ void check_config(const task::TaskConfig& c) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size > (1u << 20)) {
-    return 0;  // load_task_config refuses files over 1 MiB before parsing
+  if (size > task::kMaxConfigBytes) {
+    return 0;  // load_task_config refuses files over 1 MiB before reading them (fstat)
   }
   const char* text = reinterpret_cast<const char*>(data);
   const auto length = static_cast<std::uint32_t>(size);

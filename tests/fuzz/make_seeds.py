@@ -91,31 +91,43 @@ def planner_seeds():
         write(h, "random_%d" % k, bytes(rng.randrange(256) for _ in range(160)))
 
 
-def sample_validation_seeds():
-    h = "fuzz_sample_validation"
+def executive_seeds():
+    """fuzz_executive.cpp: op byte, writer byte, then the op's own bytes."""
+    h = "fuzz_executive"
+
+    def sample_op(w=0, seq=0, flags=15, offset=0, **kw):
+        # next_sequence (0: the next one), the sample, the source-time offset (0: on time)
+        return bytes([0, w, seq]) + sample_bytes(flags=flags, **kw) + bytes([offset])
+
+    cycle = bytes([6, 0])
     s = bytearray([0])
-    for k in range(200):
-        s += bytes([0, 0]) + sample_bytes(omega=(0.001, 0.0, -0.001), quat=(0.9, 0.3, 0.2, 0.245))
+    for k in range(100):
+        s += sample_op(omega=(0.001, 0.0, -0.001), quat=(0.9, 0.3, 0.2, 0.245)) + cycle
     write(h, "example1_nominal", s)
-    # Repeats, an older sequence, a restart (sequence 1), a gap, a command, input loss.
+    # The defects of issue 12: a second writer's wrapped sequence, the writer's own glitch,
+    # a source clock ahead, "sequence 1", an explicit restart, commands with a huge counter
+    # from one operator and a fresh one from another, a vanished writer.
     s = bytearray([1])
     for k in range(5):
-        s += bytes([0, 0]) + sample_bytes()
-    s += bytes([0, 215, 0]) + sample_bytes()               # older by 0: a repeat
-    s += bytes([0, 220, 3]) + sample_bytes()               # older
-    s += bytes([0, 190, 9]) + sample_bytes()               # a gap of 9
-    s += bytes([0, 205]) + sample_bytes()                  # restart: sequence 1
-    s += bytes([230, 0, 2]) + i16(0.0) + i16(1.0) + i16(0.0) + i16(0.0)  # REORIENT command
-    s += bytes([252])                                      # declare_input_loss
+        s += sample_op() + cycle
+    s += bytes([0, 1, 235, 0]) + sample_bytes(flags=15) + bytes([0]) + cycle  # writer 2: 2^64-1
+    s += bytes([0, 0, 235, 0]) + sample_bytes(flags=15) + bytes([0]) + cycle  # own glitch
+    s += bytes([0, 0, 0]) + sample_bytes(flags=15) + bytes([210, 0xff, 0xff]) + cycle  # ahead
+    s += bytes([0, 0, 250]) + struct.pack("<Q", 1) + sample_bytes(flags=15) + bytes([0]) + cycle
+    s += bytes([0, 0, 0]) + sample_bytes(flags=31) + bytes([0]) + cycle  # explicit restart
+    s += bytes([3, 0, 220, 0]) + i16(0.0) * 6 + bytes([4, 0x10, 0x27])  # counter 2^64-1
+    s += bytes([3, 1, 0, 1]) + bytes([4]) + struct.pack("<H", 100) + i16(0.0) * 6  # fresh writer
+    s += bytes([5, 0])                                      # writer 1 vanishes
     for k in range(20):
-        s += bytes([0, 0]) + sample_bytes()
-    write(h, "sequence_faults", s)
-    rng = random.Random(3)
+        s += sample_op(w=2) + bytes([4, 0, 0xe8, 0x03]) + cycle
+    s += bytes([7, 0])                                      # a realtime tick
+    write(h, "issue12_defects", s)
+    rng = random.Random(4)
     for k in range(4):
-        write(h, "random_%d" % k, bytes([k % 3]) + bytes(rng.randrange(256) for _ in range(2000)))
+        write(h, "random_%d" % k, bytes([k % 3]) + bytes(rng.randrange(256) for _ in range(3000)))
 
 
 if __name__ == "__main__":
     controller_seeds()
     planner_seeds()
-    sample_validation_seeds()
+    executive_seeds()

@@ -13,7 +13,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 seconds=${1:-60}
 [ $# -gt 0 ] && shift
-all=(fuzz_controller_step fuzz_planner fuzz_sample_validation fuzz_task_config fuzz_scenario_loader)
+all=(fuzz_controller_step fuzz_planner fuzz_executive fuzz_task_config fuzz_scenario_loader)
 if [ $# -gt 0 ]; then
   harnesses=("$@")
 else

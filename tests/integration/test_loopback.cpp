@@ -23,7 +23,9 @@ using acs::sim::Vec3;
 using acs::test::ChildProcess;
 
 const std::string kSource = ACS_SOURCE_DIR;
-const std::string kUri = "CYCLONEDDS_URI=file://" + kSource + "/config/cyclonedds-loopback.xml";
+// The loopback XML with this test process's own discovery tag (isolation: support/process.hpp).
+const std::string kUri =
+    "CYCLONEDDS_URI=" + acs::test::dds_uri(kSource + "/config/cyclonedds-loopback.xml");
 
 // This process is the simulator side: it uses the same Cyclone configuration as the task.
 const bool kUriSet = [] {
@@ -258,6 +260,18 @@ TEST(LoopbackFaults, BadModeCommandsAreRejectedAndCounted) {
   const acs_msg_ControllerHealth& h = port.stats().last_health;
   EXPECT_EQ(h.commands_rejected, 3u);
   EXPECT_EQ(h.commands_accepted, 1u);
+  // Each acknowledged by its own counter, with the task's status for it.
+  const acs::sim::DdsPortStats& st = port.stats();
+  ASSERT_EQ(st.commands.size(), 4u);
+  EXPECT_EQ(st.commands_refused, 3u);
+  EXPECT_EQ(st.commands_accepted, 1u);
+  EXPECT_EQ(st.commands_unacknowledged, 0u);
+  EXPECT_EQ(st.commands[0].status, static_cast<std::uint8_t>(acs::Status::kBadMode));
+  EXPECT_EQ(st.commands[3].status, static_cast<std::uint8_t>(acs::Status::kOk));
+  for (std::size_t i = 0; i < st.commands.size(); ++i) {
+    EXPECT_EQ(st.commands[i].counter, i + 1);
+    EXPECT_TRUE(st.commands[i].acknowledged) << i;
+  }
   EXPECT_EQ(s.step().mode, static_cast<std::uint8_t>(acs::Mode::kStandby));
   stop_task(task, log);
 }
@@ -324,7 +338,10 @@ TEST(LoopbackStartup, TaskStartedBeforeTheSimulatorWaitsWithZeroTorque) {
   port.drain_health(1.2);
   ASSERT_TRUE(port.stats().have_health);
   EXPECT_FALSE(port.stats().last_health.link_ok);
-  EXPECT_EQ(port.stats().last_health.link_losses, 1u);  // never received: counted once
+  // Never received: a start-up timeout, counted once, and no link loss (issue 14: a clean
+  // start is not a loss).
+  EXPECT_EQ(port.stats().last_health.startup_timeouts, 1u);
+  EXPECT_EQ(port.stats().last_health.link_losses, 0u);
   EXPECT_EQ(port.stats().last_health.cycles, 0u);
   stop_task(task, log);
 }

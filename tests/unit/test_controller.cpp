@@ -256,6 +256,20 @@ TEST(ControllerInputs, ResumeStreamAcceptsAClockThatStartsAgainAndKeepsCounters)
   EXPECT_EQ(ctl.mode(), Mode::kStabilize);
 }
 
+// Issue 12: a sample whose data are rejected must not move the sample clock, or one bad
+// sample with a far-future time makes every later good one "time not increasing".
+TEST(ControllerInputs, ARejectedSampleDoesNotAdvanceTheSampleTime) {
+  Controller ctl;
+  ASSERT_EQ(ctl.configure(example1_params()).status, Status::kOk);
+  ControllerOutputs out;
+  ASSERT_EQ(ctl.step(valid_inputs(1'000'000'000), out), Status::kOk);
+  ControllerInputs bad = valid_inputs(9'000'000'000'000'000'000);
+  bad.omega_BI_B.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(ctl.step(bad, out), Status::kOk);
+  EXPECT_EQ(ctl.step(valid_inputs(1'100'000'000), out), Status::kOk);
+  EXPECT_EQ(ctl.counters().inputs_rejected, 1u);
+}
+
 // Defect 2 of issue 12: a sensor restart used to return to initial_mode. The operator's
 // STANDBY and SAFE stay.
 TEST(ControllerInputs, ResumeStreamKeepsTheCommandedMode) {

@@ -222,6 +222,8 @@ TEST(Executive, AGlitchOfTheWritersOwnSequenceResynchronizesWithinTheWindow) {
     r.exec->lockstep_cycle();
     EXPECT_EQ(r.health().samples_rejected, 1u);
     EXPECT_EQ(r.good_step().sample_sequence, r.seq);  // at once: the stream did not advance
+    EXPECT_EQ(r.health().samples_rejected, 1u);       // and its data were used
+    EXPECT_EQ(r.exec->sample_gate().active_writer(), kSensor);
     EXPECT_EQ(r.health().samples_missing, 0u);
     EXPECT_EQ(r.health().resyncs, 0u);
   }
@@ -542,9 +544,12 @@ TEST(Executive, AWellBehavedWriterIsUsedWithinTheWindowAfterAnyPrefix) {
       ++refused;
       ASSERT_LE(refused, 11) << "trial " << trial;
     }
+    const std::uint64_t rejected = r.health().samples_rejected;
     for (int i = 0; i < 3; ++i) {
       EXPECT_EQ(r.good_step(77).sample_sequence, r.seq) << "trial " << trial;
     }
+    EXPECT_EQ(r.health().samples_rejected, rejected) << "trial " << trial;
+    EXPECT_EQ(r.exec->sample_gate().active_writer(), 77u) << "trial " << trial;
   }
 }
 

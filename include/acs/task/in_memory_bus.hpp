@@ -64,6 +64,7 @@ class InMemoryBus final : public Bus {
   const ControllerHealthMsg& latest_health() const noexcept { return health_; }
   std::uint64_t health_written() const noexcept { return health_written_; }
   std::uint64_t overflows() const noexcept { return overflows_; }
+  std::uint32_t pending_samples() const noexcept { return samples_.size(); }
   void set_write_failures(bool fail) noexcept { fail_writes_ = fail; }
   void reset() noexcept;
 
