@@ -30,6 +30,8 @@ void usage(std::FILE* f) {
                "  --lockstep       step on each new sample with the sample's time (the\n"
                "                   simulator owns time) instead of the fixed-rate clock\n"
                "  --check-config   validate the configuration and exit (0 valid, 2 not)\n"
+               "  --print-config-reference  write the configuration keys as markdown\n"
+               "                   (docs/config-reference.md) and exit\n"
                "  --security DIR   DDS Security profile: identity DIR/controller, CAs and\n"
                "                   governance in DIR, ModeCommands accepted only from the\n"
                "                   participant of DIR/operator/cert.pem (README \"DDS Security\")\n"
@@ -92,6 +94,8 @@ int main(int argc, char** argv) {
       lockstep = true;
     } else if (std::strcmp(a, "--check-config") == 0) {
       check_only = true;
+    } else if (std::strcmp(a, "--print-config-reference") == 0) {
+      return acs::task::print_config_reference(stdout) ? 0 : 1;
     } else if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
       usage(stdout);
       return 0;

@@ -31,3 +31,8 @@ foreach(_mc IN ITEMS "test_campaign;300;scenario" "test_campaign_long;10000;long
     ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ACS_CAMPAIGN_CASES=${_cases})
   add_dependencies(${_name} acs_sim)
 endforeach()
+
+# Scenario bounds and files the loader refuses (issue 12 items 6, 7, 11).
+acs_add_gtest(test_scenario_schema SOURCES test_scenario_schema.cpp
+  LIBS acs::sim_scenario LABELS scenario)
+target_compile_definitions(test_scenario_schema PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

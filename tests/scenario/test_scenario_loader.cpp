@@ -89,7 +89,7 @@ TEST(ScenarioFiles, Example1HasThePapersData) {
   // Ideal sensors and actuator by default.
   EXPECT_EQ(s.sim.sensors.gyro.noise_sigma_rad_s, 0.0);
   EXPECT_EQ(s.sim.sensors.navigation.timing.dropout_probability, 0.0);
-  EXPECT_GT(s.sim.actuator.torque_limit_Nm.minCoeff(), 1e8);
+  EXPECT_EQ(s.sim.actuator.torque_limit_Nm, acs::sim::ActuatorConfig{}.torque_limit_Nm);
 }
 
 TEST(ScenarioFiles, Example2CommandsTheReorientation) {

@@ -62,7 +62,7 @@ endif()
 
 # --- task: the wake-up lateness histogram (header only) ---
 acs_add_gtest(test_lateness_histogram SOURCES test_lateness_histogram.cpp)
-target_include_directories(test_lateness_histogram PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(test_lateness_histogram PRIVATE ${PROJECT_SOURCE_DIR}/include)
 
 # --- regressions for what the fuzzers found (tests/fuzz) ---
 if(ACS_BUILD_SIM)
@@ -74,3 +74,37 @@ else()
     LIBS acs::core acs::task_config)
 endif()
 target_compile_definitions(test_fuzz_regressions PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# --- configuration tables (issue 12 items 6, 7, 11, 13): schema, bounds, non-regular files, and
+# the generated references in docs/ kept in sync with the loaders' tables ---
+acs_add_gtest(test_config_schema SOURCES test_config_schema.cpp LIBS acs::task_config)
+target_compile_definitions(test_config_schema PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(acs_print_reference print_reference.cpp)
+target_link_libraries(acs_print_reference PRIVATE acs::task_config)
+if(ACS_BUILD_SIM)
+  target_link_libraries(acs_print_reference PRIVATE acs::sim_scenario)
+  target_compile_definitions(acs_print_reference PRIVATE ACS_PRINT_SCENARIO=1)
+endif()
+foreach(_ref IN ITEMS "config;task" "scenario;scenario")
+  list(GET _ref 0 _doc)
+  list(GET _ref 1 _which)
+  if(_which STREQUAL "scenario" AND NOT ACS_BUILD_SIM)
+    continue()
+  endif()
+  add_test(NAME ${_doc}_reference_in_sync COMMAND ${CMAKE_COMMAND}
+    "-DCOMMAND=$<TARGET_FILE:acs_print_reference>;${_which}"
+    -DDOC=${PROJECT_SOURCE_DIR}/docs/${_doc}-reference.md
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${_doc}-reference.md
+    "-DREGEN=$<TARGET_FILE:acs_print_reference> ${_which} > docs/${_doc}-reference.md"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)
+  set_tests_properties(${_doc}_reference_in_sync PROPERTIES LABELS unit)
+endforeach()
+if(TARGET acs_task)
+  add_test(NAME acs_task_print_config_reference COMMAND ${CMAKE_COMMAND}
+    "-DCOMMAND=$<TARGET_FILE:acs_task>;--print-config-reference"
+    -DDOC=${PROJECT_SOURCE_DIR}/docs/config-reference.md
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/config-reference-acs_task.md
+    "-DREGEN=$<TARGET_FILE:acs_task> --print-config-reference > docs/config-reference.md"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)
+  set_tests_properties(acs_task_print_config_reference PROPERTIES LABELS unit)
+endif()

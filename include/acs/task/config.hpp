@@ -3,7 +3,9 @@
 // Parsing uses toml++ header-only with exceptions disabled, and allocates: it runs at init
 // only, before the control loop starts. The whole file is checked (syntax, unknown keys,
 // missing keys, types, ranges, and the controller's validate()) before anything is used; the
-// first problem is reported as "file:line:column: key: reason".
+// first problem is reported as "file:line:column: key: reason". Every key is one row of the
+// loader's table (task_config_rows()); the bounds: docs/config-reference.md (generated from
+// it), the rules: docs/configuration.md.
 #pragma once
 
 #include <cstddef>
@@ -22,8 +24,8 @@ struct DdsConfig {
   std::uint32_t domain_id = 0;            // overridden by --domain
   Reliability reliability = Reliability::kReliable;
   std::uint32_t history_depth = 1;        // KEEP_LAST depth of the readers and writers
-  double deadline_s = 1.0;                // offered by writers and requested by readers; > 0
-  double liveliness_lease_s = 2.0;        // automatic liveliness lease; > 0
+  double deadline_s = 1.0;                // offered by writers and requested by readers; >= 3 periods
+  double liveliness_lease_s = 2.0;        // automatic liveliness lease; >= 3 control periods
 };
 
 struct ExecutiveConfig {

@@ -1,8 +1,12 @@
-// Scenario loader. The file is checked in three passes: the schema (unknown sections and keys
-// first: a misspelt key is then reported as such rather than as the missing key it should
-// have been), then every value in file order of sections, then the cross-checks (controller
-// configuration, θ0, commands, a dry-run Simulation::configure). A problem throws a Failure
-// internally; load_scenario() turns it into the one-line message.
+// Scenario loader. Every key of a scenario file is one row of kRows below
+// (acs/task/config_schema.hpp, shared with the task's loader): section, key, member, type,
+// bounds, unit, required, default, description. The file is checked in three passes: the
+// schema (unknown sections and keys first: a misspelt key is then reported as such rather
+// than as the missing key it should have been), then one reader per table in a fixed order
+// (each reads its rows, then checks what the rows cannot say: forms, cross-checks with the
+// controller configuration), then the truth model's and the engine's own checks (a dry run).
+// A problem throws a Failure internally; load_scenario() turns it into the one-line message.
+// Rules: docs/configuration.md; the generated reference: docs/scenario-reference.md.
 #define TOML_HEADER_ONLY 1
 #define TOML_EXCEPTIONS 0  // parse_result, as the task loader: the same toml++ instantiation
 #define TOML_ENABLE_FORMATTERS 0
@@ -11,19 +15,18 @@
 #include <erfa.h>
 
 #include <algorithm>
-#include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <toml++/toml.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "acs/controller.hpp"
+#include "acs/task/config_schema_toml.hpp"
 #include "acs_sim/inprocess_port.hpp"
 #include "task/toml_guard.hpp"
 
@@ -34,7 +37,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kTheta0Tol_rad = 1e-9;
-constexpr double kUnitTol = 1e-6;  // the engine's and the plant's tolerance
+// A run has at most this many control steps (one telemetry row each; ~4 GB of CSV).
+constexpr double kMaxScenarioSteps = 1e7;
 
 struct Failure {
   std::uint32_t line = 0;
@@ -44,11 +48,7 @@ struct Failure {
   std::string verbatim;  // a complete message from elsewhere (the task loader)
 };
 
-std::string fmt_g(double v, int digits = 17) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
+std::string fmt_g(double v, int digits = 17) { return config::fmt_num(v, digits); }
 
 [[noreturn]] void fail_at(const toml::source_region& where, const std::string& key,
                           const std::string& reason) {
@@ -60,84 +60,299 @@ std::string fmt_g(double v, int digits = 17) {
   throw f;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Schema: every table and the keys it may hold.
-struct TableSchema {
-  const char* path;
-  std::vector<const char*> keys;
-  bool required;
-};
-
-const std::vector<TableSchema>& schema() {
-  static const std::vector<TableSchema> s = {
-      {"scenario", {"name", "controller_config", "duration_s", "seed", "psi_threshold_deg"}, true},
-      {"initial", {"lambda_IB", "omega_BI_B"}, true},
-      {"orbit",
-       {"a_m", "e", "i_rad", "raan_rad", "argp_rad", "mean_anomaly_rad", "r_I_m", "v_I_m_s", "j2",
-        "mu_m3_s2"},
-       true},
-      {"earth", {"theta0_deg", "epoch_utc"}, false},
-      {"target", {"kind", "lat_deg", "lon_deg", "height_m", "q_I"}, true},
-      {"vehicle", {"inertia_kg_m2"}, false},
-      {"command", {"t_s", "mode", "t1_s", "q_B_t1", "q_B_dot_t1"}, false},  // [[command]]
-      {"sensors", {"gyro", "star_tracker", "direction", "navigation"}, false},
-      {"sensors.gyro",
-       {"rate_hz", "latency_s", "dropout_probability", "noise_sigma_rad_s", "bias_rad_s",
-        "bias_walk_sigma_rad_s_sqrt_s", "quantization_rad_s"},
-       false},
-      {"sensors.star_tracker", {"rate_hz", "latency_s", "dropout_probability", "noise_sigma_rad"},
-       false},
-      {"sensors.direction",
-       {"rate_hz", "latency_s", "dropout_probability", "noise_sigma_rad", "boresight_B",
-        "fov_half_angle_rad"},
-       false},
-      {"sensors.navigation",
-       {"rate_hz", "latency_s", "dropout_probability", "position_sigma_m", "velocity_sigma_m_s"},
-       false},
-      {"actuator", {"torque_limit_Nm", "lag_time_constant_s", "command_timeout_s"}, false},
-      {"integrator", {"abs_tol", "rel_tol", "max_step_s"}, false},
-  };
-  return s;
+void must(const config::Problem& p) {
+  if (p.failed) {
+    fail_at(p.where, p.key, p.reason);
+  }
 }
 
-const TableSchema* find_schema(std::string_view path) {
-  for (const TableSchema& t : schema()) {
-    if (path == t.path) {
-      return &t;
-    }
+// ---------------------------------------------------------------------------------------------
+// What the rows fill: the scenario, plus the values that are converted before they reach it.
+struct Input {
+  ScenarioSpec spec;
+  std::string controller_config;      // as written
+  KeplerElements el{};                // [orbit] Keplerian form
+  Vec3 r_I_m = Vec3::Zero();          // [orbit] state-vector form
+  Vec3 v_I_m_s = Vec3::Zero();
+  double theta0_deg = 0.0;            // [earth]
+  std::string epoch_utc;              // [earth], a string (a TOML date-time is read apart)
+  TimedCommand cmd{};                 // the [[command]] being read
+};
+
+using config::Kind;
+using config::Need;
+using config::Value;
+using Row = config::Row<Input>;
+
+constexpr const char* kTargetKinds[] = {"ground_station", "inertial_direction", nullptr};
+constexpr TargetSpec::Kind kTargetKindValues[] = {TargetSpec::Kind::kGroundStation,
+                                                  TargetSpec::Kind::kInertialDirection};
+constexpr const char* kModes[] = {"STANDBY", "STABILIZE", "SAFE", "REORIENT", nullptr};
+constexpr TimedCommand::Kind kModeValues[] = {TimedCommand::Kind::kStandby,
+                                              TimedCommand::Kind::kStabilize,
+                                              TimedCommand::Kind::kSafe,
+                                              TimedCommand::Kind::kReorient};
+
+template <class E, std::size_t N>
+int index_of(const E (&values)[N], E v) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (values[i] == v) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+#define ACS_REAL(m)                                                           \
+  .member = #m, .kind = Kind::kReal,                                          \
+  .set = [](Input& in, const Value& v) { in.m = v.x[0]; },                    \
+  .get = [](const Input& in, Value& v) { v.x[0] = in.m; v.count = 1; }
+#define ACS_DEG(m)                                                            \
+  .member = #m " (rad)", .kind = Kind::kReal,                                 \
+  .set = [](Input& in, const Value& v) { in.m = v.x[0] * kDeg; },             \
+  .get = [](const Input& in, Value& v) { v.x[0] = in.m / kDeg; v.count = 1; }
+#define ACS_BOOL(m)                                                           \
+  .member = #m, .kind = Kind::kBoolean,                                       \
+  .set = [](Input& in, const Value& v) { in.m = v.b; },                       \
+  .get = [](const Input& in, Value& v) { v.b = in.m; }
+#define ACS_STRING(m)                                                         \
+  .member = #m, .kind = Kind::kString,                                        \
+  .set = [](Input& in, const Value& v) { in.m = v.s; },                       \
+  .get = [](const Input& in, Value& v) { v.s = in.m; }
+#define ACS_CHOICE(m, values)                                                 \
+  .member = #m, .kind = Kind::kChoice,                                        \
+  .set = [](Input& in, const Value& v) { in.m = values[static_cast<std::size_t>(v.choice)]; }, \
+  .get = [](const Input& in, Value& v) { v.choice = index_of(values, in.m); }
+#define ACS_VEC3(m, k)                                                        \
+  .member = #m, .kind = k,                                                    \
+  .set = [](Input& in, const Value& v) { in.m = Vec3(v.x[0], v.x[1], v.x[2]); }, \
+  .get = [](const Input& in, Value& v) {                                      \
+    for (int i = 0; i < 3; ++i) v.x[i] = in.m[i];                             \
+    v.count = 3;                                                              \
+  }
+#define ACS_TIMING(sensor)                                                    \
+  {.section = "sensors." #sensor, .key = "rate_hz",                           \
+   ACS_REAL(spec.sim.sensors.sensor.timing.rate_hz), .min = 0.0, .max = 1000.0, .unit = "Hz", \
+   .need = Need::kOptional,                                                   \
+   .doc = "update rate, 0 = every control step; at most 1 kHz (faster hangs the update schedule)"}, \
+  {.section = "sensors." #sensor, .key = "latency_s",                         \
+   ACS_REAL(spec.sim.sensors.sensor.timing.latency_s), .min = 0.0, .max = 10.0, .unit = "s", \
+   .need = Need::kOptional, .doc = "the measurement is of the truth this long ago"}, \
+  {.section = "sensors." #sensor, .key = "dropout_probability",               \
+   ACS_REAL(spec.sim.sensors.sensor.timing.dropout_probability), .min = 0.0, .max = 1.0, \
+   .need = Need::kOptional, .doc = "each update independently invalid with this chance"}
+
+// The whole schema: every key a scenario may hold. Anything else is an error.
+const Row kRows[] = {
+    // [scenario]
+    {.section = "scenario", .key = "name", ACS_STRING(spec.name), .need = Need::kRequired,
+     .doc = "1 to 128 of A-Z a-z 0-9 _ - . (names the output directory)"},
+    {.section = "scenario", .key = "controller_config", ACS_STRING(controller_config),
+     .need = Need::kRequired,
+     .doc = "the controller configuration, relative to the scenario file's directory"},
+    {.section = "scenario", .key = "duration_s", ACS_REAL(spec.sim.duration_s), .min = 0.0,
+     .max = kMaxDurationS, .min_open = true, .unit = "s", .need = Need::kRequired,
+     .doc = "simulated time; at least one control period, at most 1e7 of them",
+     .dyn_min = [](const Input& in) { return in.spec.sim.control_period_s; },
+     .dyn_min_text = "one control period, 1 / executive.rate_hz",
+     .dyn_max = [](const Input& in) { return kMaxScenarioSteps * in.spec.sim.control_period_s; },
+     .dyn_max_text = "1e7 control periods"},
+    {.section = "scenario", .key = "seed", .member = "spec.sim.seed", .kind = Kind::kInteger,
+     .set = [](Input& in, const Value& v) { in.spec.sim.seed = static_cast<std::uint64_t>(v.i); },
+     .get = [](const Input& in, Value& v) { v.i = static_cast<std::int64_t>(in.spec.sim.seed); },
+     .imin = 0, .imax = INT64_MAX, .need = Need::kOptional,
+     .doc = "sensor noise generator (--seed overrides)"},
+    {.section = "scenario", .key = "psi_threshold_deg", ACS_REAL(spec.sim.psi_threshold_deg),
+     .min = 0.0, .max = 180.0, .min_open = true, .unit = "deg", .need = Need::kOptional,
+     .doc = "settle threshold of the pointing error"},
+    // [initial]
+    {.section = "initial", .key = "lambda_IB", .member = "spec.sim.initial.lambda_IB",
+     .kind = Kind::kQuat,
+     .set = [](Input& in, const Value& v) { in.spec.sim.initial.lambda_IB = Quat(v.x[0], v.x[1], v.x[2], v.x[3]); },
+     .get = nullptr, .need = Need::kRequired, .doc = "attitude Λ_IB(t0)"},
+    {.section = "initial", .key = "omega_BI_B", ACS_VEC3(spec.sim.initial.omega_BI_B, Kind::kVec3),
+     .min = -10.0, .max = 10.0, .unit = "rad/s", .need = Need::kRequired,
+     .doc = "body rate ω_B^BI(t0); |ω| <= 10 rad/s"},
+    // [orbit]
+    {.section = "orbit", .key = "a_m", ACS_REAL(el.a_m), .min = 0.0, .max = 1e9, .min_open = true,
+     .unit = "m", .need = Need::kConditional,
+     .doc = "semi-major axis (Keplerian form); periapsis above the Earth"},
+    {.section = "orbit", .key = "e", ACS_REAL(el.e), .min = 0.0, .max = 1.0, .max_open = true,
+     .need = Need::kConditional, .doc = "eccentricity (Keplerian form), elliptic orbits only"},
+    {.section = "orbit", .key = "i_rad", ACS_REAL(el.i_rad), .min = 0.0, .max = kPi,
+     .unit = "radians", .need = Need::kConditional, .doc = "inclination (Keplerian form)"},
+    {.section = "orbit", .key = "raan_rad", ACS_REAL(el.raan_rad), .min = -2 * kPi, .max = 2 * kPi,
+     .unit = "radians", .need = Need::kConditional,
+     .doc = "right ascension of the ascending node (Keplerian form)"},
+    {.section = "orbit", .key = "argp_rad", ACS_REAL(el.argp_rad), .min = -2 * kPi, .max = 2 * kPi,
+     .unit = "radians", .need = Need::kConditional, .doc = "argument of periapsis (Keplerian form)"},
+    {.section = "orbit", .key = "mean_anomaly_rad", ACS_REAL(el.mean_anomaly_rad), .min = -2 * kPi,
+     .max = 2 * kPi, .unit = "radians", .need = Need::kConditional,
+     .doc = "mean anomaly at t0 (Keplerian form)"},
+    {.section = "orbit", .key = "r_I_m", ACS_VEC3(r_I_m, Kind::kVec3), .min = -1e9, .max = 1e9,
+     .unit = "m", .need = Need::kConditional,
+     .doc = "position in I (state-vector form); outside the Earth"},
+    {.section = "orbit", .key = "v_I_m_s", ACS_VEC3(v_I_m_s, Kind::kVec3), .min = -2e4, .max = 2e4,
+     .unit = "m/s", .need = Need::kConditional,
+     .doc = "velocity in I (state-vector form); |v| <= 20 km/s"},
+    {.section = "orbit", .key = "j2", ACS_BOOL(spec.sim.plant.j2), .need = Need::kOptional,
+     .doc = "J2 zonal term in the truth"},
+    {.section = "orbit", .key = "mu_m3_s2", ACS_REAL(spec.sim.plant.mu), .min = 1e9, .max = 1e18,
+     .unit = "m³/s²", .need = Need::kOptional, .doc = "gravitational parameter of the truth"},
+    // [earth]
+    {.section = "earth", .key = "theta0_deg", ACS_REAL(theta0_deg), .min = -360.0, .max = 360.0,
+     .unit = "deg", .need = Need::kConditional,
+     .doc = "Earth rotation angle at t0 (or epoch_utc); must equal the controller's"},
+    {.section = "earth", .key = "epoch_utc", .member = "epoch_utc", .kind = Kind::kEpoch,
+     .set = [](Input& in, const Value& v) { in.epoch_utc = v.s; }, .need = Need::kConditional,
+     .doc = "UTC epoch of t0 (or theta0_deg): ERA by ERFA with dUT1 = 0"},
+    // [target]
+    {.section = "target", .key = "kind", ACS_CHOICE(spec.sim.target.kind, kTargetKindValues),
+     .need = Need::kRequired, .doc = "the truth target", .choices = kTargetKinds},
+    {.section = "target", .key = "lat_deg", ACS_DEG(spec.sim.target.lat_rad), .min = -90.0,
+     .max = 90.0, .unit = "deg", .need = Need::kConditional,
+     .doc = "geodetic latitude, WGS84 (ground_station only, required)"},
+    {.section = "target", .key = "lon_deg", ACS_DEG(spec.sim.target.lon_rad), .min = -360.0,
+     .max = 360.0, .unit = "deg", .need = Need::kConditional,
+     .doc = "longitude (ground_station only, required)"},
+    {.section = "target", .key = "height_m", ACS_REAL(spec.sim.target.height_m), .min = -1e4,
+     .max = 1e5, .unit = "m", .need = Need::kConditional,
+     .doc = "height above the ellipsoid (ground_station only, optional)"},
+    {.section = "target", .key = "q_I", ACS_VEC3(spec.sim.target.q_I, Kind::kUnitVec3),
+     .need = Need::kConditional, .doc = "direction in I (inertial_direction only, required)"},
+    // [vehicle]
+    {.section = "vehicle", .key = "inertia_kg_m2", .member = "spec.sim.plant.J_B",
+     .kind = Kind::kInertia,
+     .set = [](Input& in, const Value& v) {
+       in.spec.sim.plant.J_B << v.x[0], v.x[1], v.x[2], v.x[3], v.x[4], v.x[5], v.x[6], v.x[7], v.x[8];
+     },
+     .get = nullptr, .min = 1e-4, .max = 1e6, .unit = "kg·m²", .need = Need::kOptional,
+     .doc = "truth inertia: symmetric positive definite, triangle inequality",
+     .default_text = "the controller's vehicle.inertia_kg_m2"},
+    // [[command]]
+    {.section = "command", .key = "t_s", ACS_REAL(cmd.t_s), .min = 0.0, .max = kMaxDurationS,
+     .unit = "s", .need = Need::kRequired,
+     .doc = "sent before the first control step at or after t_s; commands in time order"},
+    {.section = "command", .key = "mode", ACS_CHOICE(cmd.kind, kModeValues), .need = Need::kRequired,
+     .doc = "the commanded mode", .choices = kModes},
+    {.section = "command", .key = "t1_s", ACS_REAL(cmd.t1_s), .min = 0.0, .max = kMaxDurationS,
+     .unit = "s", .need = Need::kConditional,
+     .doc = "REORIENT only (required): terminal time, absolute, after t_s"},
+    {.section = "command", .key = "q_B_t1", ACS_VEC3(cmd.q_B_t1, Kind::kUnitVec3),
+     .need = Need::kConditional, .doc = "REORIENT only (required): terminal direction in B"},
+    {.section = "command", .key = "q_B_dot_t1", ACS_VEC3(cmd.q_B_dot_t1, Kind::kVec3), .min = -100.0,
+     .max = 100.0, .unit = "1/s", .need = Need::kConditional,
+     .doc = "REORIENT only (optional, 0): terminal rate of q_B"},
+    // [sensors.*]
+    ACS_TIMING(gyro),
+    {.section = "sensors.gyro", .key = "noise_sigma_rad_s",
+     ACS_REAL(spec.sim.sensors.gyro.noise_sigma_rad_s), .min = 0.0, .max = 1.0, .unit = "rad/s",
+     .need = Need::kOptional, .doc = "white noise per axis, per measurement"},
+    {.section = "sensors.gyro", .key = "bias_rad_s",
+     ACS_VEC3(spec.sim.sensors.gyro.bias_rad_s, Kind::kVec3), .min = -1.0, .max = 1.0,
+     .unit = "rad/s", .need = Need::kOptional, .doc = "initial bias"},
+    {.section = "sensors.gyro", .key = "bias_walk_sigma_rad_s_sqrt_s",
+     ACS_REAL(spec.sim.sensors.gyro.bias_walk_sigma_rad_s_sqrt_s), .min = 0.0, .max = 1.0,
+     .unit = "rad/s/√s", .need = Need::kOptional, .doc = "bias random walk"},
+    {.section = "sensors.gyro", .key = "quantization_rad_s",
+     ACS_REAL(spec.sim.sensors.gyro.quantization_rad_s), .min = 0.0, .max = 1.0,
+     .unit = "rad/s", .need = Need::kOptional, .doc = "quantization step, 0 = none"},
+    ACS_TIMING(star_tracker),
+    {.section = "sensors.star_tracker", .key = "noise_sigma_rad",
+     ACS_VEC3(spec.sim.sensors.star_tracker.noise_sigma_rad, Kind::kRealOrVec3), .min = 0.0,
+     .max = kPi, .unit = "rad", .need = Need::kOptional,
+     .doc = "attitude noise about each body axis (a number: every axis)"},
+    ACS_TIMING(direction),
+    {.section = "sensors.direction", .key = "noise_sigma_rad",
+     ACS_REAL(spec.sim.sensors.direction.noise_sigma_rad), .min = 0.0, .max = kPi, .unit = "rad",
+     .need = Need::kOptional, .doc = "direction noise"},
+    {.section = "sensors.direction", .key = "boresight_B",
+     ACS_VEC3(spec.sim.sensors.direction.boresight_B, Kind::kUnitVec3), .need = Need::kOptional,
+     .doc = "boresight in B"},
+    {.section = "sensors.direction", .key = "fov_half_angle_rad",
+     ACS_REAL(spec.sim.sensors.direction.fov_half_angle_rad), .min = 0.0, .max = 2 * kPi,
+     .unit = "rad", .need = Need::kOptional, .doc = "field of view half angle; above π: unlimited"},
+    ACS_TIMING(navigation),
+    {.section = "sensors.navigation", .key = "position_sigma_m",
+     ACS_REAL(spec.sim.sensors.navigation.position_sigma_m), .min = 0.0, .max = 1e5, .unit = "m",
+     .need = Need::kOptional, .doc = "position noise per axis"},
+    {.section = "sensors.navigation", .key = "velocity_sigma_m_s",
+     ACS_REAL(spec.sim.sensors.navigation.velocity_sigma_m_s), .min = 0.0, .max = 1e3,
+     .unit = "m/s", .need = Need::kOptional, .doc = "velocity noise per axis"},
+    // [actuator]
+    {.section = "actuator", .key = "torque_limit_Nm",
+     ACS_VEC3(spec.sim.actuator.torque_limit_Nm, Kind::kRealOrVec3), .min = 0.0, .max = 1e4,
+     .min_open = true, .unit = "N·m", .need = Need::kOptional,
+     .doc = "per-axis limit, clipped (a number: every axis)"},
+    {.section = "actuator", .key = "lag_time_constant_s",
+     ACS_REAL(spec.sim.actuator.lag_time_constant_s), .min = 0.0, .max = 100.0, .unit = "s",
+     .need = Need::kOptional, .doc = "first-order lag, 0 = none"},
+    {.section = "actuator", .key = "command_timeout_s",
+     ACS_REAL(spec.sim.actuator.command_timeout_s), .min = 0.0, .max = 3600.0, .min_open = true,
+     .unit = "s", .need = Need::kOptional, .doc = "no command for this long: torque 0"},
+    // [integrator]
+    {.section = "integrator", .key = "abs_tol", ACS_REAL(spec.sim.plant.abs_tol), .min = 1e-15,
+     .max = 1e-3, .need = Need::kOptional,
+     .doc = "odeint absolute tolerance (smaller stalls the step control)"},
+    {.section = "integrator", .key = "rel_tol", ACS_REAL(spec.sim.plant.rel_tol), .min = 1e-14,
+     .max = 1e-3, .need = Need::kOptional,
+     .doc = "odeint relative tolerance (above the double precision's 2.2e-16)"},
+    {.section = "integrator", .key = "max_step_s", ACS_REAL(spec.sim.plant.max_step_s),
+     .min = 1e-3, .max = 100.0, .unit = "s", .need = Need::kOptional,
+     .doc = "largest internal step (smaller makes a run never end)"},
+};
+constexpr std::size_t kRowCount = sizeof kRows / sizeof kRows[0];
+
+#undef ACS_REAL
+#undef ACS_DEG
+#undef ACS_BOOL
+#undef ACS_STRING
+#undef ACS_CHOICE
+#undef ACS_VEC3
+#undef ACS_TIMING
+
+// The tables: every one a row of kRows names, whether it is required, and how it is written.
+struct TableInfo {
+  const char* path;
+  bool required;
+  const char* doc;
+};
+constexpr TableInfo kTables[] = {
+    {"scenario", true, "[scenario]"},
+    {"initial", true, "[initial]"},
+    {"orbit", true, "[orbit]: the Keplerian elements or the state vector"},
+    {"earth", false, "[earth] (optional; without it the controller's guidance.theta0_deg)"},
+    {"target", true, "[target]"},
+    {"vehicle", false, "[vehicle] (optional)"},
+    {"command", false, "[[command]] (optional, any number, in time order)"},
+    {"sensors", false, "[sensors] holds only the sensor tables"},
+    {"sensors.gyro", false, "[sensors.gyro] (optional; ideal by default)"},
+    {"sensors.star_tracker", false, "[sensors.star_tracker] (optional; ideal by default)"},
+    {"sensors.direction", false, "[sensors.direction] (optional; ideal by default)"},
+    {"sensors.navigation", false, "[sensors.navigation] (optional; ideal by default)"},
+    {"actuator", false, "[actuator] (optional)"},
+    {"integrator", false, "[integrator] (optional)"},
+};
+
+const TableInfo* find_table(std::string_view path) {
+  for (const TableInfo& t : kTables) {
+    if (path == t.path) return &t;
   }
   return nullptr;
 }
 
-bool has_key(const TableSchema& t, std::string_view key) {
-  return std::any_of(t.keys.begin(), t.keys.end(), [&](const char* k) { return key == k; });
-}
-
-std::string known_keys(const TableSchema& t) {
-  std::string s;
-  for (const char* k : t.keys) {
-    s += (s.empty() ? "" : ", ") + std::string(k);
-  }
-  return s;
-}
-
-void check_table_keys(const toml::table& t, const std::string& path, const TableSchema& s) {
-  for (const auto& [key, node] : t) {
-    if (!has_key(s, key.str())) {
-      fail_at(node.source(), path + "." + std::string(key.str()),
-              "unknown key (allowed in [" + path + "]: " + known_keys(s) + ")");
-    }
-  }
+void check_keys(const toml::table& t, const char* section, const std::string& path) {
+  config::Problem p;
+  config::check_keys(t, section, path, kRows, kRowCount, p);
+  must(p);
 }
 
 void check_schema(const toml::table& root) {
   for (const auto& [key, node] : root) {
     const std::string name(key.str());
-    const TableSchema* s = find_schema(name);
+    const TableInfo* s = find_table(name);
     if (s == nullptr || name.find('.') != std::string::npos) {
       if (node.is_table() || node.is_array_of_tables()) {
         std::string known;
-        for (const TableSchema& t : schema()) {
+        for (const TableInfo& t : kTables) {
           if (std::strchr(t.path, '.') == nullptr) {
             known += (known.empty() ? "" : ", ") + std::string(t.path);
           }
@@ -152,7 +367,7 @@ void check_schema(const toml::table& root) {
       }
       std::size_t i = 0;
       for (const toml::node& e : *node.as_array()) {
-        check_table_keys(*e.as_table(), "command[" + std::to_string(i++) + "]", *s);
+        check_keys(*e.as_table(), "command", "command[" + std::to_string(i++) + "]");
       }
       continue;
     }
@@ -163,8 +378,7 @@ void check_schema(const toml::table& root) {
     if (name == "sensors") {
       for (const auto& [sub, subnode] : *t) {
         const std::string sub_path = name + "." + std::string(sub.str());
-        const TableSchema* ss = find_schema(sub_path);
-        if (ss == nullptr) {
+        if (find_table(sub_path) == nullptr) {
           fail_at(subnode.source(), sub_path,
                   subnode.is_table() ? "unknown section (known: [sensors.gyro], "
                                        "[sensors.star_tracker], [sensors.direction], "
@@ -174,13 +388,13 @@ void check_schema(const toml::table& root) {
         if (!subnode.is_table()) {
           fail_at(subnode.source(), sub_path, "must be a table, written [" + sub_path + "]");
         }
-        check_table_keys(*subnode.as_table(), sub_path, *ss);
+        check_keys(*subnode.as_table(), sub_path.c_str(), sub_path);
       }
       continue;
     }
-    check_table_keys(*t, name, *s);
+    check_keys(*t, name.c_str(), name);
   }
-  for (const TableSchema& s : schema()) {
+  for (const TableInfo& s : kTables) {
     if (s.required && !root.contains(s.path)) {
       fail_at(root.source(), s.path, std::string("missing required section [") + s.path + "]");
     }
@@ -188,220 +402,71 @@ void check_schema(const toml::table& root) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Typed access to one table, with the table's dotted path for messages.
-class Section {
+// One table of the file, with its dotted path for messages.
+class Table {
  public:
-  Section(const toml::table* t, std::string path, const toml::source_region& fallback)
-      : t_(t), path_(std::move(path)), fallback_(fallback) {}
+  Table(const toml::table* t, const char* section, std::string path,
+        const toml::source_region& fallback)
+      : t_(t), section_(section), path_(std::move(path)), fallback_(fallback) {}
 
   bool present() const { return t_ != nullptr; }
   bool has(const char* key) const { return t_ != nullptr && t_->contains(key); }
   const toml::node* node(const char* key) const { return t_ == nullptr ? nullptr : t_->get(key); }
   std::string name(const char* key) const { return path_ + "." + key; }
+  const std::string& path() const { return path_; }
   const toml::source_region& where() const { return t_ != nullptr ? t_->source() : fallback_; }
   const toml::source_region& where(const char* key) const {
     const toml::node* n = node(key);
     return n != nullptr ? n->source() : where();
   }
-  const std::string& path() const { return path_; }
-
   [[noreturn]] void fail(const char* key, const std::string& reason) const {
     fail_at(where(key), name(key), reason);
   }
-
-  const toml::node& require(const char* key) const {
-    const toml::node* n = node(key);
-    if (n == nullptr) {
-      fail_at(where(), name(key), "missing required key");
-    }
-    return *n;
-  }
-
-  double number(const char* key) const { return to_number(require(key), name(key)); }
-  double number_or(const char* key, double dflt) const {
-    return has(key) ? number(key) : dflt;
-  }
-
-  // lo <= v <= hi; open_lo: lo < v.
-  double number_in(const char* key, double lo, double hi, bool open_lo, double dflt,
-                   bool required, const char* hint = "") const {
-    if (!required && !has(key)) {
-      return dflt;
-    }
-    const double v = number(key);
-    if (v < lo || v > hi || (open_lo && v == lo)) {
-      std::string range;
-      if (std::isinf(hi)) {
-        range = open_lo ? "must be > " + fmt_g(lo, 6) : "must be >= " + fmt_g(lo, 6);
-      } else {
-        range = std::string("must be in ") + (open_lo ? "(" : "[") + fmt_g(lo, 6) + ", " +
-                fmt_g(hi, 6) + "]";
-      }
-      fail(key, range + ", got " + fmt_g(v) + hint);
-    }
-    return v;
-  }
-  double non_negative(const char* key, double dflt) const {
-    return number_in(key, 0.0, INFINITY, false, dflt, false);
-  }
-  double probability(const char* key, double dflt) const {
-    return number_in(key, 0.0, 1.0, false, dflt, false);
-  }
-
-  std::int64_t integer(const char* key, std::int64_t lo, std::int64_t hi) const {
-    const toml::node& n = require(key);
-    if (!n.is_integer()) {
-      fail(key, std::string("expected an integer, got ") + type_name(n));
-    }
-    const std::int64_t v = *n.value<std::int64_t>();
-    if (v < lo || v > hi) {
-      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                    std::to_string(v));
-    }
-    return v;
-  }
-
-  bool boolean_or(const char* key, bool dflt) const {
+  void require(const char* key, const std::string& why = "") const {
     if (!has(key)) {
-      return dflt;
+      fail_at(where(), name(key), "missing required key" + why);
     }
-    const toml::node& n = require(key);
-    if (!n.is_boolean()) {
-      fail(key, std::string("expected true or false, got ") + type_name(n));
+  }
+  void forbid(const char* key, const std::string& reason) const {
+    if (has(key)) {
+      fail(key, reason);
     }
-    return *n.value<bool>();
   }
 
-  std::string string(const char* key) const {
-    const toml::node& n = require(key);
-    if (!n.is_string()) {
-      fail(key, std::string("expected a string, got ") + type_name(n));
-    }
-    return std::string(n.as_string()->get());
+  // Every row of this table present in the file, read into `in`.
+  void read(Input& in) const {
+    config::Problem p;
+    config::read_table(t_, section_, path_, kRows, kRowCount, in, fallback_, p);
+    must(p);
   }
-
-  int choice(const char* key, const std::vector<const char*>& choices) const {
-    const std::string v = string(key);
-    for (std::size_t i = 0; i < choices.size(); ++i) {
-      if (v == choices[i]) {
-        return static_cast<int>(i);
-      }
-    }
-    std::string list;
-    for (const char* c : choices) {
-      list += (list.empty() ? "" : ", ") + std::string(c);
-    }
-    fail(key, "unknown value \"" + v + "\"; expected one of " + list);
-  }
-
-  std::vector<double> array(const char* key, std::size_t count) const {
-    return to_array(require(key), name(key), count);
-  }
-  Vec3 vec3(const char* key) const {
-    const std::vector<double> v = array(key, 3);
-    return Vec3(v[0], v[1], v[2]);
-  }
-  Vec3 vec3_or(const char* key, const Vec3& dflt) const { return has(key) ? vec3(key) : dflt; }
-  // A number (the same on every axis) or three numbers.
-  Vec3 scalar_or_vec3(const char* key, const Vec3& dflt) const {
-    if (!has(key)) {
-      return dflt;
-    }
-    const toml::node& n = require(key);
-    if (n.is_number()) {
-      return Vec3::Constant(to_number(n, name(key)));
-    }
-    if (!n.is_array()) {
-      fail(key, std::string("expected a number or an array of 3 numbers, got ") + type_name(n));
-    }
-    return vec3(key);
-  }
-  // Unit vector (|‖v‖ − 1| <= 1e-6), returned normalized like the task loader does.
-  Vec3 unit_vec3(const char* key) const {
-    const Vec3 v = vec3(key);
-    if (std::fabs(v.norm() - 1.0) > kUnitTol) {
-      fail(key, "must be a unit vector (|norm - 1| <= 1e-6), norm is " + fmt_g(v.norm(), 12));
-    }
-    return v.normalized();
-  }
-  // Every element >= 0 (or > 0 when strictly).
-  void check_elements(const char* key, const Vec3& v, bool strictly) const {
-    for (int i = 0; i < 3; ++i) {
-      if (v[i] < 0.0 || (strictly && v[i] == 0.0)) {
-        const toml::node& n = require(key);
-        const toml::source_region& w =
-            n.is_array() ? (*n.as_array())[static_cast<std::size_t>(i)].source() : n.source();
-        fail_at(w, name(key),
-                std::string("every element must be ") + (strictly ? "> 0" : ">= 0") + ", got " +
-                    fmt_g(v[i]));
+  // One row only (a key other checks depend on).
+  void read(const char* key, Input& in) const {
+    for (const Row& r : kRows) {
+      if (std::strcmp(r.section, section_) == 0 && std::strcmp(r.key, key) == 0) {
+        config::Problem p;
+        config::read_table(t_, section_, path_, &r, 1, in, fallback_, p);
+        must(p);
       }
     }
   }
-
-  Mat3 mat3(const char* key) const {
-    const toml::node& n = require(key);
-    const toml::array* rows = n.as_array();
-    if (rows == nullptr || rows->size() != 3) {
-      fail(key, "expected 3 rows of 3 numbers, [[Jxx, Jxy, Jxz], [...], [...]]");
-    }
-    Mat3 m;
-    for (std::size_t r = 0; r < 3; ++r) {
-      const std::vector<double> row = to_array((*rows)[r], name(key), 3);
-      m.row(static_cast<Eigen::Index>(r)) << row[0], row[1], row[2];
-    }
-    return m;
-  }
-
-  static const char* type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::table: return "a table";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::date: return "a date";
-      case toml::node_type::time: return "a time";
-      case toml::node_type::date_time: return "a date-time";
-      default: return "nothing";
-    }
+  // The bounds relative to other keys (Row::dyn_min, dyn_max).
+  void check_relative(const Input& in) const {
+    config::Problem p;
+    config::check_relative(t_, section_, path_, kRows, kRowCount, in, fallback_, p);
+    must(p);
   }
 
  private:
-  static double to_number(const toml::node& n, const std::string& full) {
-    const std::optional<double> v = n.value<double>();
-    if (!n.is_number() || !v) {
-      fail_at(n.source(), full, std::string("expected a number, got ") + type_name(n));
-    }
-    if (!std::isfinite(*v)) {
-      fail_at(n.source(), full, "must be finite, got " + fmt_g(*v));
-    }
-    return *v;
-  }
-  static std::vector<double> to_array(const toml::node& n, const std::string& full,
-                                      std::size_t count) {
-    const toml::array* a = n.as_array();
-    if (a == nullptr || a->size() != count) {
-      const std::string got = a == nullptr ? std::string(type_name(n))
-                                           : "an array of " + std::to_string(a->size());
-      fail_at(n.source(), full,
-              "expected an array of " + std::to_string(count) + " numbers, got " + got);
-    }
-    std::vector<double> out(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      out[i] = to_number((*a)[i], full);
-    }
-    return out;
-  }
-
   const toml::table* t_;
+  const char* section_;
   std::string path_;
   const toml::source_region& fallback_;
 };
 
-Section section(const toml::table& root, const char* name) {
-  return Section(root[name].as_table(), name, root.source());
+Table table(const toml::table& root, const char* name) {
+  return Table(root[name].as_table(), name, name, root.source());
 }
+
 
 // ---------------------------------------------------------------------------------------------
 bool parse_iso_utc(std::string_view s, int& y, int& mo, int& d, int& h, int& mi, double& sec,
@@ -499,22 +564,20 @@ namespace {
 
 std::string wrap_rad(double a) { return fmt_g(a, 17) + " rad (" + fmt_g(a / kDeg, 17) + " deg)"; }
 
-void read_timing(const Section& s, SensorTiming& t) {
-  t.rate_hz = s.non_negative("rate_hz", t.rate_hz);
-  t.latency_s = s.number_in("latency_s", 0.0, 3600.0, false, t.latency_s, false);
-  t.dropout_probability = s.probability("dropout_probability", t.dropout_probability);
-}
+struct Context {
+  const toml::table& root;
+  const std::string& source;
+  const std::string& base_dir;
+  Input in;
+  bool own_inertia = false;
+};
 
-void read_all(const toml::table& root, const std::string& source, const std::string& base_dir,
-              ScenarioSpec& out) {
-  check_schema(root);
-  ScenarioSpec spec;
-  spec.path = source;
+// [scenario], then the controller configuration it names (the task loader's own messages).
+void read_scenario(Context& x) {
+  const Table sc = table(x.root, "scenario");
+  sc.read(x.in);
+  ScenarioSpec& spec = x.in.spec;
   SimulationConfig& c = spec.sim;
-
-  // [scenario] ---------------------------------------------------------------------------------
-  const Section sc = section(root, "scenario");
-  spec.name = sc.string("name");
   const bool name_ok =
       !spec.name.empty() && spec.name.size() <= 128 && spec.name != "." && spec.name != ".." &&
       std::all_of(spec.name.begin(), spec.name.end(), [](char ch) {
@@ -526,18 +589,13 @@ void read_all(const toml::table& root, const std::string& source, const std::str
                     "directory), got \"" + spec.name + "\"");
   }
   c.name = spec.name;
-  const std::string ctrl = sc.string("controller_config");
+  const std::string& ctrl = x.in.controller_config;
   if (ctrl.empty()) {
     sc.fail("controller_config", "must name a controller configuration file");
   }
-  c.duration_s = sc.number_in("duration_s", 0.0, 1.0e8, true, 0.0, true);
-  c.seed = static_cast<std::uint64_t>(sc.has("seed") ? sc.integer("seed", 0, INT64_MAX) : 1);
-  c.psi_threshold_deg = sc.number_in("psi_threshold_deg", 0.0, 180.0, true, 0.1, false);
-
-  // The controller configuration (the task loader's own messages) -------------------------------
   std::filesystem::path cp(ctrl);
   if (cp.is_relative()) {
-    cp = std::filesystem::path(base_dir.empty() ? "." : base_dir) / cp;
+    cp = std::filesystem::path(x.base_dir.empty() ? "." : x.base_dir) / cp;
   }
   {
     std::error_code ec;
@@ -563,386 +621,366 @@ void read_all(const toml::table& root, const std::string& source, const std::str
     }
     Failure f;
     const toml::source_region& w = sc.where("controller_config");
-    f.verbatim = std::string(cerr.message) + "\n" + source + ":" +
+    f.verbatim = std::string(cerr.message) + "\n" + x.source + ":" +
                  std::to_string(w.begin.line) + ":" + std::to_string(w.begin.column) +
                  ": scenario.controller_config: the controller configuration named here is invalid";
     throw f;
   }
-  const acs::ControllerParams& cp_params = spec.task.controller;
-  c.e_B = cp_params.e_B;
+  c.e_B = spec.task.controller.e_B;
   c.control_period_s = 1.0 / spec.task.executive.rate_hz;
-  if (c.duration_s < c.control_period_s) {
-    sc.fail("duration_s", "must be at least one control period (" +
-                              fmt_g(c.control_period_s, 6) + " s, executive.rate_hz of " +
-                              spec.controller_config_path + ")");
-  }
+  sc.check_relative(x.in);
+}
 
-  // [initial] ----------------------------------------------------------------------------------
-  const Section in = section(root, "initial");
-  {
-    const std::vector<double> q = in.array("lambda_IB", 4);
-    const Quat lam(q[0], q[1], q[2], q[3]);
-    if (std::fabs(lam.norm() - 1.0) > kUnitTol) {
-      in.fail("lambda_IB", "must be a unit quaternion, scalar first (|norm - 1| <= 1e-6), norm "
-                           "is " + fmt_g(lam.norm(), 12));
-    }
-    c.initial.lambda_IB = lam;
-  }
-  c.initial.omega_BI_B = in.vec3("omega_BI_B");
-  if (c.initial.omega_BI_B.norm() > 10.0) {
-    in.fail("omega_BI_B", "|omega| = " + fmt_g(c.initial.omega_BI_B.norm(), 6) +
+void read_initial(Context& x) {
+  const Table in = table(x.root, "initial");
+  in.read(x.in);
+  PlantState& s = x.in.spec.sim.initial;
+  if (s.omega_BI_B.norm() > 10.0) {
+    in.fail("omega_BI_B", "|omega| = " + fmt_g(s.omega_BI_B.norm(), 6) +
                               " rad/s is not a plausible spacecraft rate (limit 10 rad/s)");
   }
-  c.initial.t_s = 0.0;
+  s.t_s = 0.0;
+}
 
-  // [orbit] ------------------------------------------------------------------------------------
-  const Section orb = section(root, "orbit");
-  {
-    static const char* const kKepler[] = {"a_m",      "e",        "i_rad",
-                                          "raan_rad", "argp_rad", "mean_anomaly_rad"};
-    static const char* const kCart[] = {"r_I_m", "v_I_m_s"};
-    const char* first_kepler = nullptr;
-    const char* first_cart = nullptr;
+void read_orbit(Context& x) {
+  const Table orb = table(x.root, "orbit");
+  SimulationConfig& c = x.in.spec.sim;
+  const acs::ControllerParams& cp = x.in.spec.task.controller;
+  static const char* const kKepler[] = {"a_m",      "e",        "i_rad",
+                                        "raan_rad", "argp_rad", "mean_anomaly_rad"};
+  static const char* const kCart[] = {"r_I_m", "v_I_m_s"};
+  const char* first_kepler = nullptr;
+  const char* first_cart = nullptr;
+  for (const char* k : kKepler) {
+    first_kepler = first_kepler != nullptr ? first_kepler : (orb.has(k) ? k : nullptr);
+  }
+  for (const char* k : kCart) {
+    first_cart = first_cart != nullptr ? first_cart : (orb.has(k) ? k : nullptr);
+  }
+  const std::string forms =
+      "give either the Keplerian elements (a_m, e, i_rad, raan_rad, argp_rad, "
+      "mean_anomaly_rad) or the state vector (r_I_m, v_I_m_s)";
+  if (first_kepler != nullptr && first_cart != nullptr) {
+    const bool cart_later = orb.where(first_cart).begin > orb.where(first_kepler).begin;
+    orb.fail(cart_later ? first_cart : first_kepler, forms + ", not both");
+  }
+  if (first_kepler == nullptr && first_cart == nullptr) {
+    fail_at(orb.where(), "orbit", forms);
+  }
+  if (first_kepler != nullptr) {
     for (const char* k : kKepler) {
-      first_kepler = first_kepler != nullptr ? first_kepler : (orb.has(k) ? k : nullptr);
+      orb.require(k, " (the Keplerian form needs a_m, e, i_rad, raan_rad, argp_rad, "
+                     "mean_anomaly_rad)");
     }
-    for (const char* k : kCart) {
-      first_cart = first_cart != nullptr ? first_cart : (orb.has(k) ? k : nullptr);
-    }
-    const std::string forms =
-        "give either the Keplerian elements (a_m, e, i_rad, raan_rad, argp_rad, "
-        "mean_anomaly_rad) or the state vector (r_I_m, v_I_m_s)";
-    if (first_kepler != nullptr && first_cart != nullptr) {
-      const bool cart_later = orb.where(first_cart).begin > orb.where(first_kepler).begin;
-      const char* later = cart_later ? first_cart : first_kepler;
-      orb.fail(later, forms + ", not both");
-    }
-    if (first_kepler == nullptr && first_cart == nullptr) {
-      fail_at(orb.where(), "orbit", forms);
-    }
-    c.plant.mu = orb.number_in("mu_m3_s2", 0.0, 1e20, true, c.plant.mu, false);
-    c.plant.j2 = orb.boolean_or("j2", false);
-    const double r_min = c.plant.earth_radius_m;
-    if (first_kepler != nullptr) {
-      for (const char* k : kKepler) {
-        if (!orb.has(k)) {
-          fail_at(orb.where(), orb.name(k),
-                  "missing required key (the Keplerian form needs a_m, e, i_rad, raan_rad, "
-                  "argp_rad, mean_anomaly_rad)");
-        }
-      }
-      KeplerElements el;
-      el.a_m = orb.number_in("a_m", 0.0, 1e12, true, 0.0, true);
-      el.e = orb.number_in("e", 0.0, 1.0, false, 0.0, true);
-      if (el.e >= 1.0) {
-        orb.fail("e", "must be < 1 (elliptic orbits only), got " + fmt_g(el.e));
-      }
-      const char* rad_hint = " (radians)";
-      el.i_rad = orb.number_in("i_rad", 0.0, kPi, false, 0.0, true, rad_hint);
-      el.raan_rad = orb.number_in("raan_rad", -2 * kPi, 2 * kPi, false, 0.0, true, rad_hint);
-      el.argp_rad = orb.number_in("argp_rad", -2 * kPi, 2 * kPi, false, 0.0, true, rad_hint);
-      el.mean_anomaly_rad =
-          orb.number_in("mean_anomaly_rad", -2 * kPi, 2 * kPi, false, 0.0, true, rad_hint);
-      if (el.a_m * (1.0 - el.e) <= r_min) {
-        orb.fail("a_m", "the periapsis radius a (1 - e) = " + fmt_g(el.a_m * (1.0 - el.e), 8) +
-                            " m is inside the Earth (radius " + fmt_g(r_min, 8) +
-                            " m); a_m is in metres");
-      }
-      kepler_to_cartesian(el, c.plant.mu, c.initial.r_I_m, c.initial.v_I_m_s);
-    } else {
-      for (const char* k : kCart) {
-        if (!orb.has(k)) {
-          fail_at(orb.where(), orb.name(k),
-                  "missing required key (the state-vector form needs r_I_m and v_I_m_s)");
-        }
-      }
-      c.initial.r_I_m = orb.vec3("r_I_m");
-      c.initial.v_I_m_s = orb.vec3("v_I_m_s");
-      if (c.initial.r_I_m.norm() <= r_min) {
-        orb.fail("r_I_m", "|r| = " + fmt_g(c.initial.r_I_m.norm(), 8) +
-                              " m is inside the Earth (radius " + fmt_g(r_min, 8) + " m)");
-      }
-      if (c.initial.v_I_m_s.norm() > 2.0e4) {
-        orb.fail("v_I_m_s", "|v| = " + fmt_g(c.initial.v_I_m_s.norm(), 8) +
-                                " m/s is not an Earth orbit (limit 20 km/s)");
-      }
-    }
-    if (c.plant.mu != cp_params.guidance.earth.mu_m3_s2) {
-      spec.warnings.push_back("orbit.mu_m3_s2 = " + fmt_g(c.plant.mu) +
-                              " differs from the controller's guidance.earth_mu_m3_s2 = " +
-                              fmt_g(cp_params.guidance.earth.mu_m3_s2));
-    }
-    if (c.plant.earth_rate_rad_s != cp_params.guidance.earth.rate_rad_s) {
-      spec.warnings.push_back("the truth Earth rate " + fmt_g(c.plant.earth_rate_rad_s) +
-                              " rad/s differs from the controller's guidance.earth_rate_rad_s = " +
-                              fmt_g(cp_params.guidance.earth.rate_rad_s));
-    }
-  }
-
-  // [earth] ------------------------------------------------------------------------------------
-  const double ctrl_theta0 = cp_params.guidance.earth.theta0_rad;
-  const Section ea = section(root, "earth");
-  if (!ea.present()) {
-    c.plant.theta0_rad = ctrl_theta0;
-    spec.theta0_source = "controller guidance.theta0_deg";
   } else {
-    const bool th = ea.has("theta0_deg");
-    const bool ep = ea.has("epoch_utc");
-    if (th && ep) {
-      const bool ep_later = ea.where("epoch_utc").begin > ea.where("theta0_deg").begin;
-      ea.fail(ep_later ? "epoch_utc" : "theta0_deg", "give either theta0_deg or epoch_utc, not both");
+    for (const char* k : kCart) {
+      orb.require(k, " (the state-vector form needs r_I_m and v_I_m_s)");
     }
-    if (!th && !ep) {
-      fail_at(ea.where(), "earth",
-              "give theta0_deg or epoch_utc (or leave out [earth] to use the controller's "
-              "guidance.theta0_deg)");
+  }
+  orb.read(x.in);
+  const double r_min = c.plant.earth_radius_m;
+  if (first_kepler != nullptr) {
+    const KeplerElements& el = x.in.el;
+    if (el.a_m * (1.0 - el.e) <= r_min) {
+      orb.fail("a_m", "the periapsis radius a (1 - e) = " + fmt_g(el.a_m * (1.0 - el.e), 8) +
+                          " m is inside the Earth (radius " + fmt_g(r_min, 8) +
+                          " m); a_m is in metres");
     }
-    const char* key = th ? "theta0_deg" : "epoch_utc";
-    if (th) {
-      c.plant.theta0_rad = ea.number("theta0_deg") * kDeg;
-      spec.theta0_source = "scenario earth.theta0_deg";
+    kepler_to_cartesian(el, c.plant.mu, c.initial.r_I_m, c.initial.v_I_m_s);
+  } else {
+    c.initial.r_I_m = x.in.r_I_m;
+    c.initial.v_I_m_s = x.in.v_I_m_s;
+    if (c.initial.r_I_m.norm() <= r_min) {
+      orb.fail("r_I_m", "|r| = " + fmt_g(c.initial.r_I_m.norm(), 8) +
+                            " m is inside the Earth (radius " + fmt_g(r_min, 8) + " m)");
+    }
+    if (c.initial.v_I_m_s.norm() > 2.0e4) {
+      orb.fail("v_I_m_s", "|v| = " + fmt_g(c.initial.v_I_m_s.norm(), 8) +
+                              " m/s is not an Earth orbit (limit 20 km/s)");
+    }
+  }
+  if (c.plant.mu != cp.guidance.earth.mu_m3_s2) {
+    x.in.spec.warnings.push_back("orbit.mu_m3_s2 = " + fmt_g(c.plant.mu) +
+                                 " differs from the controller's guidance.earth_mu_m3_s2 = " +
+                                 fmt_g(cp.guidance.earth.mu_m3_s2));
+  }
+  if (c.plant.earth_rate_rad_s != cp.guidance.earth.rate_rad_s) {
+    x.in.spec.warnings.push_back("the truth Earth rate " + fmt_g(c.plant.earth_rate_rad_s) +
+                                 " rad/s differs from the controller's guidance.earth_rate_rad_s = " +
+                                 fmt_g(cp.guidance.earth.rate_rad_s));
+  }
+}
+
+void read_earth(Context& x) {
+  ScenarioSpec& spec = x.in.spec;
+  PlantConfig& plant = spec.sim.plant;
+  const double ctrl_theta0 = spec.task.controller.guidance.earth.theta0_rad;
+  const Table ea = table(x.root, "earth");
+  if (!ea.present()) {
+    plant.theta0_rad = ctrl_theta0;
+    spec.theta0_source = "controller guidance.theta0_deg";
+    return;
+  }
+  const bool th = ea.has("theta0_deg");
+  const bool ep = ea.has("epoch_utc");
+  if (th && ep) {
+    const bool ep_later = ea.where("epoch_utc").begin > ea.where("theta0_deg").begin;
+    ea.fail(ep_later ? "epoch_utc" : "theta0_deg", "give either theta0_deg or epoch_utc, not both");
+  }
+  if (!th && !ep) {
+    fail_at(ea.where(), "earth",
+            "give theta0_deg or epoch_utc (or leave out [earth] to use the controller's "
+            "guidance.theta0_deg)");
+  }
+  ea.read(x.in);
+  const char* key = th ? "theta0_deg" : "epoch_utc";
+  if (th) {
+    plant.theta0_rad = x.in.theta0_deg * kDeg;
+    spec.theta0_source = "scenario earth.theta0_deg";
+  } else {
+    const toml::node& n = *ea.node("epoch_utc");
+    std::string iso = x.in.epoch_utc;
+    if (n.is_date_time()) {
+      const toml::date_time dt = n.as_date_time()->get();
+      if (dt.offset && dt.offset->minutes != 0) {
+        ea.fail("epoch_utc", "the epoch must be given in UTC (offset Z)");
+      }
+      char b[64];
+      std::snprintf(b, sizeof b, "%04d-%02d-%02dT%02d:%02d:%02d.%09uZ", int(dt.date.year),
+                    int(dt.date.month), int(dt.date.day), int(dt.time.hour),
+                    int(dt.time.minute), int(dt.time.second), unsigned(dt.time.nanosecond));
+      iso = b;
+    }
+    double era = 0.0;
+    std::string why;
+    if (!earth_rotation_angle_utc(iso, era, why)) {
+      ea.fail("epoch_utc", why);
+    }
+    plant.theta0_rad = era;
+    spec.theta0_source = "scenario earth.epoch_utc = " + iso;
+  }
+  const double diff = std::remainder(plant.theta0_rad - ctrl_theta0, 2.0 * kPi);
+  if (!(std::fabs(diff) <= kTheta0Tol_rad)) {
+    ea.fail(key, "the Earth rotation angle at t0 from the scenario, " +
+                     wrap_rad(plant.theta0_rad) +
+                     ", disagrees with the controller's guidance.theta0_deg = " +
+                     fmt_g(ctrl_theta0 / kDeg) + " deg (" + fmt_g(ctrl_theta0) + " rad) in " +
+                     spec.controller_config_path + "; they must agree within 1e-9 rad");
+  }
+}
+
+void read_target(Context& x) {
+  const Table tg = table(x.root, "target");
+  ScenarioSpec& spec = x.in.spec;
+  TargetSpec& target = spec.sim.target;
+  tg.read("kind", x.in);
+  const bool station = target.kind == TargetSpec::Kind::kGroundStation;
+  if (station) {
+    tg.forbid("q_I", "only for kind = \"inertial_direction\"");
+    tg.require("lat_deg");
+    tg.require("lon_deg");
+  } else {
+    for (const char* k : {"lat_deg", "lon_deg", "height_m"}) {
+      tg.forbid(k, "only for kind = \"ground_station\"");
+    }
+    tg.require("q_I");
+  }
+  tg.read(x.in);
+  const acs::GuidanceParams& g = spec.task.controller.guidance;
+  if (station) {
+    if (g.kind != acs::GuidanceKind::kGroundStation) {
+      spec.warnings.push_back("the truth target is a ground station but the controller's "
+                              "guidance.kind is inertial_direction");
+    } else if (std::fabs(std::remainder(g.station_lat_rad - target.lat_rad, 2 * kPi)) > 1e-12 ||
+               std::fabs(std::remainder(g.station_lon_rad - target.lon_rad, 2 * kPi)) > 1e-12 ||
+               std::fabs(g.station_height_m - target.height_m) > 1e-6) {
+      spec.warnings.push_back("the truth ground station differs from the controller's "
+                              "guidance.station_*");
+    }
+  } else {
+    if (g.kind != acs::GuidanceKind::kInertialDirection) {
+      spec.warnings.push_back("the truth target is an inertial direction but the controller's "
+                              "guidance.kind is ground_station");
+    } else if (std::atan2(g.q_I.cross(target.q_I).norm(), g.q_I.dot(target.q_I)) > 1e-12) {
+      spec.warnings.push_back("the truth target.q_I differs from the controller's "
+                              "guidance.inertial_target_I");
+    }
+  }
+}
+
+void read_vehicle(Context& x) {
+  const Table ve = table(x.root, "vehicle");
+  x.own_inertia = ve.has("inertia_kg_m2");
+  x.in.spec.sim.plant.J_B = x.in.spec.task.controller.J_B;
+  ve.read(x.in);
+}
+
+void read_commands(Context& x) {
+  SimulationConfig& c = x.in.spec.sim;
+  const acs::ControllerParams& cp = x.in.spec.task.controller;
+  auto ctl = std::make_unique<acs::Controller>();
+  const bool ctl_ok = ctl->configure(cp).status == acs::Status::kOk;
+  const toml::array* cmds = x.root["command"].as_array();
+  const std::size_t n = cmds == nullptr ? 0 : cmds->size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Table cm((*cmds)[i].as_table(), "command", "command[" + std::to_string(i) + "]",
+                   x.root.source());
+    x.in.cmd = TimedCommand{};
+    cm.read("t_s", x.in);
+    TimedCommand& tc = x.in.cmd;
+    if (!c.commands.empty() && tc.t_s < c.commands.back().t_s) {
+      cm.fail("t_s", "commands must be in time order (the previous one is at t = " +
+                         fmt_g(c.commands.back().t_s) + " s)");
+    }
+    cm.read("mode", x.in);
+    if (tc.kind != TimedCommand::Kind::kReorient) {
+      for (const char* k : {"t1_s", "q_B_t1", "q_B_dot_t1"}) {
+        cm.forbid(k, "only for mode = \"REORIENT\"");
+      }
     } else {
-      const toml::node& n = ea.require("epoch_utc");
-      std::string iso;
-      if (n.is_string()) {
-        iso = std::string(n.as_string()->get());
-      } else if (n.is_date_time()) {
-        const toml::date_time dt = n.as_date_time()->get();
-        if (dt.offset && dt.offset->minutes != 0) {
-          ea.fail("epoch_utc", "the epoch must be given in UTC (offset Z)");
+      cm.require("t1_s");
+      cm.read("t1_s", x.in);
+      if (tc.t1_s <= tc.t_s) {
+        cm.fail("t1_s", "the terminal time must be after the command time t_s = " +
+                            fmt_g(tc.t_s) + " s, got " + fmt_g(tc.t1_s));
+      }
+      const acs::PlannerLimits& pl = cp.planner;
+      const double span = tc.t1_s - tc.t_s;
+      if (span < pl.min_duration_s || span > pl.max_duration_s) {
+        cm.fail("t1_s", "the manoeuvre time t1_s - t_s = " + fmt_g(span) +
+                            " s is outside the controller's planner limits [" +
+                            fmt_g(pl.min_duration_s) + ", " + fmt_g(pl.max_duration_s) +
+                            "] s (planner.min_duration_s, planner.max_duration_s)");
+      }
+      cm.require("q_B_t1");
+    }
+    cm.read(x.in);
+    if (tc.kind == TimedCommand::Kind::kReorient && ctl_ok) {
+      const acs::Status st = ctl->request_reorient(tc.t1_s, tc.q_B_t1, tc.q_B_dot_t1);
+      if (st != acs::Status::kOk) {
+        std::string hint;
+        if (st == acs::Status::kOutOfRange) {
+          hint = " (|q_B_dot_t1| = " + fmt_g(tc.q_B_dot_t1.norm(), 6) +
+                 " 1/s exceeds the controller's planner.max_rate_per_s = " +
+                 fmt_g(cp.planner.max_rate, 6) + ")";
         }
-        char b[64];
-        std::snprintf(b, sizeof b, "%04d-%02d-%02dT%02d:%02d:%02d.%09uZ", int(dt.date.year),
-                      int(dt.date.month), int(dt.date.day), int(dt.time.hour),
-                      int(dt.time.minute), int(dt.time.second), unsigned(dt.time.nanosecond));
-        iso = b;
-      } else {
-        ea.fail("epoch_utc", std::string("expected an ISO 8601 UTC string, got ") +
-                                 Section::type_name(n));
+        fail_at(cm.where(), cm.path(),
+                std::string("REORIENT rejected by the controller: ") + acs::to_string(st) + hint);
       }
-      double era = 0.0;
-      std::string why;
-      if (!earth_rotation_angle_utc(iso, era, why)) {
-        ea.fail("epoch_utc", why);
-      }
-      c.plant.theta0_rad = era;
-      spec.theta0_source = "scenario earth.epoch_utc = " + iso;
     }
-    const double diff = std::remainder(c.plant.theta0_rad - ctrl_theta0, 2.0 * kPi);
-    if (!(std::fabs(diff) <= kTheta0Tol_rad)) {
-      ea.fail(key, "the Earth rotation angle at t0 from the scenario, " +
-                       wrap_rad(c.plant.theta0_rad) +
-                       ", disagrees with the controller's guidance.theta0_deg = " +
-                       fmt_g(ctrl_theta0 / kDeg) + " deg (" + fmt_g(ctrl_theta0) + " rad) in " +
-                       spec.controller_config_path + "; they must agree within 1e-9 rad");
-    }
+    c.commands.push_back(tc);
   }
+}
 
-  // [target] -----------------------------------------------------------------------------------
-  const Section tg = section(root, "target");
-  {
-    const int kind = tg.choice("kind", {"ground_station", "inertial_direction"});
-    const bool station = kind == 0;
-    const char* const station_keys[] = {"lat_deg", "lon_deg", "height_m"};
-    for (const char* k : station_keys) {
-      if (!station && tg.has(k)) {
-        tg.fail(k, "only for kind = \"ground_station\"");
-      }
-    }
-    if (station && tg.has("q_I")) {
-      tg.fail("q_I", "only for kind = \"inertial_direction\"");
-    }
-    const acs::GuidanceParams& g = cp_params.guidance;
-    if (station) {
-      c.target.kind = TargetSpec::Kind::kGroundStation;
-      c.target.lat_rad = tg.number_in("lat_deg", -90.0, 90.0, false, 0.0, true) * kDeg;
-      c.target.lon_rad = tg.number_in("lon_deg", -360.0, 360.0, false, 0.0, true) * kDeg;
-      c.target.height_m = tg.number_in("height_m", -1.0e4, 1.0e5, false, 0.0, false);
-      if (g.kind != acs::GuidanceKind::kGroundStation) {
-        spec.warnings.push_back("the truth target is a ground station but the controller's "
-                                "guidance.kind is inertial_direction");
-      } else if (std::fabs(std::remainder(g.station_lat_rad - c.target.lat_rad, 2 * kPi)) > 1e-12 ||
-                 std::fabs(std::remainder(g.station_lon_rad - c.target.lon_rad, 2 * kPi)) > 1e-12 ||
-                 std::fabs(g.station_height_m - c.target.height_m) > 1e-6) {
-        spec.warnings.push_back("the truth ground station differs from the controller's "
-                                "guidance.station_*");
-      }
-    } else {
-      c.target.kind = TargetSpec::Kind::kInertialDirection;
-      c.target.q_I = tg.unit_vec3("q_I");
-      if (g.kind != acs::GuidanceKind::kInertialDirection) {
-        spec.warnings.push_back("the truth target is an inertial direction but the controller's "
-                                "guidance.kind is ground_station");
-      } else if (std::atan2(g.q_I.cross(c.target.q_I).norm(), g.q_I.dot(c.target.q_I)) > 1e-12) {
-        spec.warnings.push_back("the truth target.q_I differs from the controller's "
-                                "guidance.inertial_target_I");
-      }
-    }
-  }
-
-  // [vehicle] ----------------------------------------------------------------------------------
-  const Section ve = section(root, "vehicle");
-  const bool own_inertia = ve.has("inertia_kg_m2");
-  c.plant.J_B = own_inertia ? ve.mat3("inertia_kg_m2") : cp_params.J_B;
-
-  // [[command]] --------------------------------------------------------------------------------
-  {
-    auto ctl = std::make_unique<acs::Controller>();
-    const bool ctl_ok = ctl->configure(cp_params).status == acs::Status::kOk;
-    const toml::array* cmds = root["command"].as_array();
-    const std::size_t n = cmds == nullptr ? 0 : cmds->size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Section cm((*cmds)[i].as_table(), "command[" + std::to_string(i) + "]",
-                       root.source());
-      TimedCommand tc;
-      tc.t_s = cm.number_in("t_s", 0.0, 1e8, false, 0.0, true);
-      if (!c.commands.empty() && tc.t_s < c.commands.back().t_s) {
-        cm.fail("t_s", "commands must be in time order (the previous one is at t = " +
-                           fmt_g(c.commands.back().t_s) + " s)");
-      }
-      const int mode = cm.choice("mode", {"STANDBY", "STABILIZE", "SAFE", "REORIENT"});
-      static const TimedCommand::Kind kKinds[] = {
-          TimedCommand::Kind::kStandby, TimedCommand::Kind::kStabilize,
-          TimedCommand::Kind::kSafe, TimedCommand::Kind::kReorient};
-      tc.kind = kKinds[mode];
-      if (tc.kind != TimedCommand::Kind::kReorient) {
-        for (const char* k : {"t1_s", "q_B_t1", "q_B_dot_t1"}) {
-          if (cm.has(k)) {
-            cm.fail(k, "only for mode = \"REORIENT\"");
-          }
-        }
-      } else {
-        tc.t1_s = cm.number_in("t1_s", 0.0, 1e8, false, 0.0, true);
-        if (tc.t1_s <= tc.t_s) {
-          cm.fail("t1_s", "the terminal time must be after the command time t_s = " +
-                              fmt_g(tc.t_s) + " s, got " + fmt_g(tc.t1_s));
-        }
-        const acs::PlannerLimits& pl = cp_params.planner;
-        const double span = tc.t1_s - tc.t_s;
-        if (span < pl.min_duration_s || span > pl.max_duration_s) {
-          cm.fail("t1_s", "the manoeuvre time t1_s - t_s = " + fmt_g(span) +
-                              " s is outside the controller's planner limits [" +
-                              fmt_g(pl.min_duration_s) + ", " + fmt_g(pl.max_duration_s) +
-                              "] s (planner.min_duration_s, planner.max_duration_s)");
-        }
-        tc.q_B_t1 = cm.unit_vec3("q_B_t1");
-        tc.q_B_dot_t1 = cm.vec3_or("q_B_dot_t1", Vec3::Zero());
-        if (ctl_ok) {
-          const acs::Status st = ctl->request_reorient(tc.t1_s, tc.q_B_t1, tc.q_B_dot_t1);
-          if (st != acs::Status::kOk) {
-            std::string hint;
-            if (st == acs::Status::kOutOfRange) {
-              hint = " (|q_B_dot_t1| = " + fmt_g(tc.q_B_dot_t1.norm(), 6) +
-                     " 1/s exceeds the controller's planner.max_rate_per_s = " +
-                     fmt_g(cp_params.planner.max_rate, 6) + ")";
-            }
-            fail_at(cm.where(), cm.path(),
-                    std::string("REORIENT rejected by the controller: ") + acs::to_string(st) +
-                        hint);
-          }
-        }
-      }
-      c.commands.push_back(tc);
-    }
-  }
-
-  // [sensors.*] --------------------------------------------------------------------------------
-  const toml::table* sensors = root["sensors"].as_table();
-  auto sub = [&](const char* name) {
+void read_sensors(Context& x) {
+  const toml::table* sensors = x.root["sensors"].as_table();
+  for (const char* name : {"gyro", "star_tracker", "direction", "navigation"}) {
     const toml::table* t = sensors == nullptr ? nullptr : (*sensors)[name].as_table();
-    return Section(t, std::string("sensors.") + name, root.source());
-  };
-  {
-    const Section s = sub("gyro");
-    GyroConfig& g = c.sensors.gyro;
-    read_timing(s, g.timing);
-    g.noise_sigma_rad_s = s.non_negative("noise_sigma_rad_s", g.noise_sigma_rad_s);
-    g.bias_rad_s = s.vec3_or("bias_rad_s", g.bias_rad_s);
-    g.bias_walk_sigma_rad_s_sqrt_s =
-        s.non_negative("bias_walk_sigma_rad_s_sqrt_s", g.bias_walk_sigma_rad_s_sqrt_s);
-    g.quantization_rad_s = s.non_negative("quantization_rad_s", g.quantization_rad_s);
+    const std::string path = std::string("sensors.") + name;
+    const TableInfo* info = find_table(path);
+    Table(t, info->path, path, x.root.source()).read(x.in);
   }
+}
+
+void read_actuator(Context& x) { table(x.root, "actuator").read(x.in); }
+
+void read_integrator(Context& x) { table(x.root, "integrator").read(x.in); }
+
+// The largest angular acceleration the truth can see: the largest torque that reaches it
+// (the actuator clips, the controller limits) over the smallest principal moment. Above
+// this the error-controlled integrator takes steps so small that a run does not end.
+constexpr double kMaxAngularAccel_rad_s2 = 100.0;
+
+// The truth model's and the engine's own checks (a dry run of configure()).
+void check_models(Context& x) {
+  SimulationConfig& c = x.in.spec.sim;
   {
-    const Section s = sub("star_tracker");
-    StarTrackerConfig& st = c.sensors.star_tracker;
-    read_timing(s, st.timing);
-    st.noise_sigma_rad = s.scalar_or_vec3("noise_sigma_rad", st.noise_sigma_rad);
-    if (s.has("noise_sigma_rad")) {
-      s.check_elements("noise_sigma_rad", st.noise_sigma_rad, false);
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (c.plant.J_B + c.plant.J_B.transpose()),
+                                                  Eigen::EigenvaluesOnly);
+    const double j_min = eig.eigenvalues().minCoeff();
+    const double torque =
+        c.actuator.torque_limit_Nm.cwiseMin(x.in.spec.task.controller.torque_limit_B_Nm).maxCoeff();
+    if (eig.info() == Eigen::Success && j_min > 0.0 &&
+        torque / j_min > kMaxAngularAccel_rad_s2) {
+      const std::string why =
+          "the largest torque reaching the truth, " + fmt_g(torque, 6) +
+          " N·m (actuator.torque_limit_Nm and the controller's limits.torque_Nm), over the "
+          "smallest principal moment, " + fmt_g(j_min, 6) + " kg·m², is " +
+          fmt_g(torque / j_min, 6) + " rad/s², above " + fmt_g(kMaxAngularAccel_rad_s2, 6) +
+          " rad/s² (the truth integrator would stall)";
+      if (x.own_inertia) {
+        table(x.root, "vehicle").fail("inertia_kg_m2", why);
+      }
+      fail_at(table(x.root, "scenario").where("controller_config"), "scenario.controller_config",
+              why);
     }
   }
-  {
-    const Section s = sub("direction");
-    DirectionSensorConfig& d = c.sensors.direction;
-    read_timing(s, d.timing);
-    d.noise_sigma_rad = s.non_negative("noise_sigma_rad", d.noise_sigma_rad);
-    if (s.has("boresight_B")) {
-      d.boresight_B = s.unit_vec3("boresight_B");
-    }
-    d.fov_half_angle_rad = s.non_negative("fov_half_angle_rad", d.fov_half_angle_rad);
-  }
-  {
-    const Section s = sub("navigation");
-    NavigationConfig& nv = c.sensors.navigation;
-    read_timing(s, nv.timing);
-    nv.position_sigma_m = s.non_negative("position_sigma_m", nv.position_sigma_m);
-    nv.velocity_sigma_m_s = s.non_negative("velocity_sigma_m_s", nv.velocity_sigma_m_s);
-  }
-
-  // [actuator] ---------------------------------------------------------------------------------
-  {
-    const Section s = section(root, "actuator");
-    ActuatorConfig& a = c.actuator;
-    a.torque_limit_Nm = s.scalar_or_vec3("torque_limit_Nm", a.torque_limit_Nm);
-    if (s.has("torque_limit_Nm")) {
-      s.check_elements("torque_limit_Nm", a.torque_limit_Nm, true);
-    }
-    a.lag_time_constant_s = s.number_in("lag_time_constant_s", 0.0, 1e4, false,
-                                        a.lag_time_constant_s, false);
-    a.command_timeout_s =
-        s.number_in("command_timeout_s", 0.0, 1e6, true, a.command_timeout_s, false);
-  }
-
-  // [integrator] -------------------------------------------------------------------------------
-  {
-    const Section s = section(root, "integrator");
-    c.plant.abs_tol = s.number_in("abs_tol", 0.0, 1.0, true, c.plant.abs_tol, false);
-    c.plant.rel_tol = s.number_in("rel_tol", 0.0, 1.0, true, c.plant.rel_tol, false);
-    c.plant.max_step_s = s.number_in("max_step_s", 0.0, 1e4, true, c.plant.max_step_s, false);
-  }
-
-  // The plant checks the inertia (symmetric positive definite, triangle inequality).
   {
     Plant plant;
     std::string why;
     if (!plant.configure(c.plant, c.initial, &why)) {
-      if (own_inertia) {
-        ve.fail("inertia_kg_m2", why);
+      if (x.own_inertia) {
+        table(x.root, "vehicle").fail("inertia_kg_m2", why);
       }
-      fail_at(sc.where("controller_config"), "scenario.controller_config",
+      fail_at(table(x.root, "scenario").where("controller_config"), "scenario.controller_config",
               "the truth model rejects the controller's vehicle.inertia_kg_m2 (used because "
               "[vehicle] gives none): " + why);
     }
   }
-  // Last, the engine's own checks (a dry run of configure()).
-  {
-    auto port = std::make_unique<InProcessPort>();
-    auto sim = std::make_unique<Simulation>();
-    std::string why;
-    if (!port->configure(cp_params)) {
-      fail_at(sc.where("controller_config"), "scenario.controller_config",
-              "the controller rejects this configuration");
-    }
-    if (!sim->configure(c, *port, &why)) {
-      Failure f;
-      f.verbatim = source + ": the simulator rejects this scenario: " + why;
-      throw f;
-    }
+  auto port = std::make_unique<InProcessPort>();
+  auto sim = std::make_unique<Simulation>();
+  std::string why;
+  if (!port->configure(x.in.spec.task.controller)) {
+    fail_at(table(x.root, "scenario").where("controller_config"), "scenario.controller_config",
+            "the controller rejects this configuration");
   }
-  out = std::move(spec);
+  if (!sim->configure(c, *port, &why)) {
+    Failure f;
+    f.verbatim = x.source + ": the simulator rejects this scenario: " + why;
+    throw f;
+  }
+}
+
+void read_all(const toml::table& root, const std::string& source, const std::string& base_dir,
+              ScenarioSpec& out) {
+  check_schema(root);
+  Context x{root, source, base_dir, Input{}};
+  x.in.spec.path = source;
+  // One reader per table, in this order (a later table may depend on an earlier one).
+  read_scenario(x);
+  read_initial(x);
+  read_orbit(x);
+  read_earth(x);
+  read_target(x);
+  read_vehicle(x);
+  read_commands(x);
+  read_sensors(x);
+  read_actuator(x);
+  read_integrator(x);
+  check_models(x);
+  out = std::move(x.in.spec);
 }
 
 }  // namespace
+
+std::string scenario_reference_markdown() {
+  std::string s =
+      "# Scenario file reference\n\n"
+      "Generated from the table in `sim/scenario/src/scenario.cpp` by "
+      "`acs_print_reference scenario`; do not edit (the test `scenario_reference_in_sync` "
+      "compares it). Rules: [configuration.md](configuration.md); the cross-checks against "
+      "the controller configuration: `sim/scenario/README.md`.\n\n"
+      "Bounds are inclusive unless marked `>` or `<`; vector bounds apply to every element, "
+      "an inertia's to every principal moment. \"conditional\": required or allowed "
+      "depending on another key (see the description).\n\n## Tables\n\n";
+  for (const TableInfo& t : kTables) {
+    s += std::string("- `") + t.path + "`" + (t.required ? " (required): " : ": ") + t.doc + "\n";
+  }
+  s += "\n## Keys\n\n" + config::markdown_header();
+  const Input defaults{};
+  config::append_markdown(s, kRows, kRowCount, defaults);
+  return s;
+}
 
 bool parse_scenario(std::string_view text, const std::string& source_name,
                     const std::string& base_dir, ScenarioSpec& out, std::string& error) {
@@ -982,25 +1020,13 @@ bool parse_scenario(std::string_view text, const std::string& source_name,
 }
 
 bool load_scenario(const std::string& path, ScenarioSpec& out, std::string& error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    error = path + ": is a directory, not a scenario file";
-    return false;
-  }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) {
-    error = path + ": read error";
-    return false;
-  }
-  const std::string text = ss.str();
-  if (text.size() > (4u << 20)) {
-    error = path + ": larger than 4 MiB; not a scenario file";
+  std::string text;
+  std::string why;
+  // A regular file of at most 4 MiB, checked with fstat before a byte is read (a directory,
+  // a FIFO or /dev/zero is refused at once).
+  if (!config::read_regular_file(path.c_str(), kMaxScenarioBytes, text, why)) {
+    error = path + ": " + why + (why.rfind("cannot open", 0) == 0 ? "" : "; not a scenario file");
+    for (char& ch : error) ch = acs::task::printable(ch);
     return false;
   }
   const std::string base = std::filesystem::path(path).parent_path().string();

@@ -6,17 +6,18 @@
 // controller configuration (θ0 must agree; REORIENT commands must be accepted by the
 // controller). The first problem is reported as "FILE:LINE:COLUMN: key: reason"; a problem in
 // the controller configuration is reported with the task loader's own "file:line:column"
-// message. Schema: see config/scenarios/example1.toml (every section is documented there) and
-// the README of sim/scenario.
+// message. Schema: docs/scenario-reference.md (generated from the loader's table, one row per
+// key; scenario_reference_markdown()) and the README of sim/scenario.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "acs_sim/simulation.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 namespace acs::sim {
 
@@ -41,6 +42,14 @@ bool load_scenario(const std::string& path, ScenarioSpec& out, std::string& erro
 // relative controller_config.
 bool parse_scenario(std::string_view text, const std::string& source_name,
                     const std::string& base_dir, ScenarioSpec& out, std::string& error);
+
+// A scenario file larger than this, or not a regular file (a directory, a FIFO, a device),
+// is refused before it is read.
+inline constexpr std::size_t kMaxScenarioBytes = 4u << 20;
+
+// The reference of every key (docs/scenario-reference.md), generated from the loader's
+// table, as markdown.
+std::string scenario_reference_markdown();
 
 // Earth rotation angle (IAU 2000, ERFA eraEra00) at a UTC epoch written in ISO 8601:
 // "YYYY-MM-DDTHH:MM:SS[.fff][Z|+00:00]" (a space may replace the T; UTC only). UT1 is taken
