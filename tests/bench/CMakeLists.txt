@@ -8,6 +8,10 @@ target_link_libraries(bench_core PRIVATE acs::core benchmark::benchmark)
 add_executable(count_core_steps count_core_steps.cpp core_fixtures.cpp)
 target_link_libraries(count_core_steps PRIVATE acs::core)
 
+# The executive's own cost per lockstep cycle on the in-memory bus (callgrind, two toggles).
+add_executable(count_executive_cycles count_executive_cycles.cpp core_fixtures.cpp)
+target_link_libraries(count_executive_cycles PRIVATE acs::task_exec)
+
 if(ACS_WITH_DDS)
   # Raw DDS baseline for the loopback round trip (answers samples without a controller).
   add_executable(dds_echo dds_echo.cpp)

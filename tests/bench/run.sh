@@ -32,7 +32,7 @@ t_start=$SECONDS
 "$root/tests/install-deps.sh"
 log "configure and build $build (Release, -j2)"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$raw/cmake.log"
-cmake --build "$build" -j2 --target bench_core count_core_steps bench_reorientation \
+cmake --build "$build" -j2 --target bench_core count_core_steps count_executive_cycles bench_reorientation \
   ipopt_reorientation acs_sim acs_task acs_task_probe dds_echo >"$raw/build.log"
 bin=$build
 t_built=$SECONDS
@@ -52,6 +52,13 @@ callgrind stabilize 10000 'acs::Controller::step*'
 callgrind lyapunov 10000 'acs::Controller::step*'
 callgrind reorient 10000 'acs::Controller::step*'
 callgrind plan 1000 'acs::ReorientationPlan::build*'
+
+# --- the executive's own cost per lockstep cycle (in-memory bus), beside the controller ---
+log "executive: callgrind (the lockstep cycle, and the controller within it)"
+for part in cycle:'acs::task::Executive::lockstep_cycle*' step:'acs::Controller::step*'; do
+  valgrind --tool=callgrind --toggle-collect="${part#*:}" --callgrind-out-file="$raw/cg.exec_${part%%:*}.out" \
+    "$bin/tests/bench/count_executive_cycles" 10000 >"$raw/cg.exec_${part%%:*}.log" 2>&1
+done
 
 # --- the terminal reorientation: analytic planner vs IPOPT ---
 log "planner vs IPOPT (Google Benchmark) and both manoeuvres' torque energy"
@@ -156,6 +163,12 @@ for key, bm, mode, calls in [("step_stabilize", "BM_StepStabilizeGroundStation",
     core[key] = {"ns": ns, "instructions": cg(mode, calls), "flops": f["flops_per_call"],
                  "fp_instructions": f["fp_instr_per_call"], "libm_flops": f["libm_flops_per_call"]}
 res["core"] = core
+# count_executive_cycles runs 10 000 + 10 cycles; within a cycle the executive takes from and
+# writes to the in-memory bus, so its figure includes the bus's takes and writes.
+ex_cycles = 10010
+ex_cycle, ex_step = cg("exec_cycle", ex_cycles), cg("exec_step", ex_cycles)
+res["executive"] = {"cycle_instructions": ex_cycle, "controller_instructions": ex_step,
+                    "executive_and_bus_instructions": ex_cycle - ex_step}
 plan_ns, _ = gb("bench_reorientation.json", "BM_AnalyticPlanBuild")
 ip_ns, ipb = gb("bench_reorientation.json", "BM_IpoptSolveWarm/100/iterations:5/manual_time")
 ipc_ns, ipcb = gb("bench_reorientation.json", "BM_IpoptSolveCold/100/iterations:5/manual_time")
@@ -167,7 +180,9 @@ res["reorientation"] = {"analytic_plan_ns": plan_ns, "ipopt_warm_ns": ip_ns, "ip
                         "analytic_energy": ipo["analytic_energy"], "optimal_energy": ipo["numerical_energy_replay"],
                         "analytic_extra_energy_pct": 100.0 * (ipo["energy_ratio_analytic_over_numerical"] - 1.0)}
 speeds = [J(f"sim{i}/summary.json")["sim_speed"] for i in (1, 2, 3)]
-res["simulator"] = {"example1_sim_s_per_wall_s_median": statistics.median(speeds), "runs": speeds}
+res["simulator"] = {"example1_sim_s_per_wall_s_median": statistics.median(speeds), "runs": speeds,
+                    "example1_in_process_wall_s_median": statistics.median(
+                        [J(f"sim{i}/summary.json")["simulated_s"] / v for i, v in zip((1, 2, 3), speeds)])}
 def law(s):
     d = J(f"law.{s}/summary.json")
     rows = list(open(os.path.join(raw, f"law.{s}/telemetry.csv")))
@@ -217,7 +232,11 @@ print(f"{'law / scenario':28s} {'settle s':>9s} {'peak N m':>9s} {'energy':>9s} 
 for s, v in L.items():
     st = f"{v['settle_s']:.1f}" if v["settle_s"] is not None else "-"
     print(f"{s:28s} {st:>9s} {v['peak_torque_Nm']:9.4g} {v['energy']:9.4g} {v['late_rms_psi_deg']:12.3g} {v['late_max_psi_deg']:12.3g}")
-print(f"simulator: Example 1 in-process {res['simulator']['example1_sim_s_per_wall_s_median']:.0f} simulated s per wall s")
+print(f"simulator: Example 1 in-process {res['simulator']['example1_sim_s_per_wall_s_median']:.0f} simulated s per wall s "
+      f"({res['simulator']['example1_in_process_wall_s_median']:.3f} s wall, through the task's executive)")
+ex = res["executive"]
+print(f"executive (lockstep cycle on the in-memory bus): {ex['cycle_instructions']:.0f} instructions, of which the "
+      f"controller {ex['controller_instructions']:.0f}: executive and bus {ex['executive_and_bus_instructions']:.0f} per cycle")
 print(f"loopback lockstep: {lb['acs_task_cycles_per_s']:.0f} cycles/s; round trip p50/p99 acs_task {lb['acs_task_p50_us']:.1f}/{lb['acs_task_p99_us']:.1f} us, "
       f"raw DDS {lb['raw_dds_p50_us']:.1f}/{lb['raw_dds_p99_us']:.1f} us, ratio p50 {lb['ratio_p50']:.2f}")
 for label, v in rt.items():
@@ -228,6 +247,10 @@ print(f"memory: RSS after start {mm['rss_kib_after_start']} KiB, heap in use aft
       f"control-thread allocations after warm-up {mm['control_thread_allocations_after_warmup']} "
       f"(project {mm['of_which_project']}, Cyclone {mm['of_which_cyclone']})")
 aims = [
+    ("Controller::step STABILIZE (paper's law, ground station) <= 1500 instructions",
+     c["step_stabilize"]["instructions"] <= 1500, f"{c['step_stabilize']['instructions']:.0f}"),
+    ("Controller::step STABILIZE (paper's law, ground station) <= 150 ns (quiet machine)",
+     c["step_stabilize"]["ns"] <= 150, f"{c['step_stabilize']['ns']:.0f} ns"),
     ("paper's law at or below the Lyapunov law in instructions/step",
      c["step_stabilize"]["instructions"] <= c["step_stabilize_lyapunov"]["instructions"],
      f"{c['step_stabilize']['instructions']:.0f} vs {c['step_stabilize_lyapunov']['instructions']:.0f}"),
@@ -236,6 +259,12 @@ aims = [
     ("lockstep round trip p50 within 1.2x raw DDS", lb["ratio_p50"] <= 1.2, f"{lb['ratio_p50']:.2f}x"),
     ("p99 wake-up lateness under 500 us unloaded", rt["unloaded"]["p99_us"] < 500.0,
      f"{rt['unloaded']['p99_us']:.0f} us"),
+    ("executive under 500 instructions per cycle beside the controller (in-memory bus included)",
+     ex["executive_and_bus_instructions"] < 500, f"{ex['executive_and_bus_instructions']:.0f}"),
+    # 0.039 s: Example 1 in-process before the executive ran in it (38 404 simulated s per wall s,
+    # the quiet-machine run of 2026-12-14); the aim is at most 1.5x that.
+    ("Example 1 in-process within 1.5x of 0.039 s wall", res["simulator"]["example1_in_process_wall_s_median"] <= 1.5 * 0.039,
+     f"{res['simulator']['example1_in_process_wall_s_median']:.3f} s"),
     ("zero allocations from the project's code after warm-up", mm["of_which_project"] == 0,
      f"{mm['of_which_project']}"),
 ]
