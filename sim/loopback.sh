@@ -12,7 +12,14 @@
 # scenario names on a private DDS domain, runs acs_sim against it, prints the summary (Ψ0,
 # final Ψ, settle time, peak torque, round trips, sample→torque latency, cycle slips), writes
 # telemetry, summary.json and plots to out/<scenario>/ and stops both processes.
-# Environment: BUILD_DIR (default build), ACS_DOMAIN (default: from the process id, 100..199).
+# Isolation: every run has a discovery tag of its own (Cyclone DDS <Discovery><Tag>, random,
+# added to CYCLONEDDS_URI as an XML fragment): participants with different tags ignore each
+# other, so two runs (two users, two test runs) never see each other's traffic, even on the
+# same domain.
+# Environment: BUILD_DIR (default build), ACS_DOMAIN (default: from the process id, 100..199),
+# ACS_DDS_TAG (default: random per run), ACS_LOOPBACK_OUT (default out/<scenario>),
+# ACS_LOOPBACK_NO_BUILD=1 (use the programs as built: no install, no build; for tests),
+# ACS_TASK_EXE, ACS_SIM_EXE (default: in BUILD_DIR).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
@@ -34,19 +41,23 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-"$root/tests/install-deps.sh"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}" >/dev/null
-cmake --build "$build" -j "$(nproc)" --target acs_task acs_sim >/dev/null
+if [ "${ACS_LOOPBACK_NO_BUILD:-0}" != 1 ]; then
+  "$root/tests/install-deps.sh"
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}" >/dev/null
+  cmake --build "$build" -j "$(nproc)" --target acs_task acs_sim >/dev/null
+fi
 
 cd "$root"
-sim="$build/sim/app/acs_sim"
-task="$build/src/task/acs_task"
+sim=${ACS_SIM_EXE:-$build/sim/app/acs_sim}
+task=${ACS_TASK_EXE:-$build/src/task/acs_task}
 config=$("$sim" --scenario "$scenario" --print-controller-config)
 name=$(basename "$scenario" .toml)
-out="out/$name"
+out=${ACS_LOOPBACK_OUT:-out/$name}
 mkdir -p "$out"
 domain=${ACS_DOMAIN:-$(( 100 + $$ % 100 ))}
-export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml"
+tag=${ACS_DDS_TAG:-acs-loopback-$(id -u)-$$-$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')}
+tag_xml="<Discovery><Tag>$tag</Tag></Discovery>"
+export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml,$tag_xml"
 security_args=()
 if [ "$secure" -eq 1 ]; then
   if [ -z "${ACS_SECURITY_DIR:-}" ]; then  # a team's own PKI folder, or the test PKI
@@ -54,12 +65,12 @@ if [ "$secure" -eq 1 ]; then
     "$root/config/security/make-pki.sh" "$ACS_SECURITY_DIR"  # once; kept afterwards
   fi
   export ACS_SECURITY_DIR
-  export CYCLONEDDS_URI="file://$root/config/security/cyclonedds-secure-loopback.xml"
+  export CYCLONEDDS_URI="file://$root/config/security/cyclonedds-secure-loopback.xml,$tag_xml"
   security_args=(--security "$ACS_SECURITY_DIR")
   echo "loopback: DDS Security profile from $ACS_SECURITY_DIR"
 fi
 
-echo "loopback: $scenario ($mode) on DDS domain $domain; controller configuration $config"
+echo "loopback: $scenario ($mode) on DDS domain $domain, discovery tag $tag; controller configuration $config"
 "$task" --config "$config" --domain "$domain" $task_mode "${security_args[@]}" >"$out/task.log" 2>&1 &
 task_pid=$!
 cleanup() {

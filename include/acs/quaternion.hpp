@@ -49,10 +49,20 @@ Status normalize_checked(Vec3& v, double renorm_tol) noexcept;
 bool all_finite(const Vec3& v) noexcept;
 bool all_finite(const Quat& q) noexcept;
 bool all_finite(const Mat3& m) noexcept;
+bool all_finite(const Vec3& a, const Vec3& b) noexcept;                 // both
+bool all_finite(const Vec3& a, const Vec3& b, const Vec3& c) noexcept;  // all three
 
 // Angle between two unit vectors (rad) as atan2(‖a×b‖, a·b): accurate near 0 and π, where
 // acos loses digits, and never outside [0, π]. A non-finite input (or an overflow) gives π,
 // the worst case, so a bad value never reads as "pointed".
 double angle_between(const Vec3& a_unit, const Vec3& b_unit) noexcept;
+
+// The side of a threshold in [π/2, π) the angle between two unit vectors lies on, without
+// the atan2 of angle_between(): +1 above, −1 below, 0 when that is not clear cheaply (then ask
+// angle_between()): near the threshold (within (π − threshold)⁵/5 + 1e-12 rad below 135°,
+// 1e-6 rad for a threshold of 175°; up to 0.2 rad around 135°, where cheap atan bounds are
+// loosest), an input or the threshold not finite.
+// A nonzero answer is the one angle_between() would give.
+int angle_side(const Vec3& a_unit, const Vec3& b_unit, double threshold_rad) noexcept;
 
 }  // namespace acs

@@ -7,9 +7,10 @@
 // tracking_mu() (83).
 //
 // q̂_B is undefined where x passes through the origin. The planner finds the minimum of
-// δ = ‖x‖ over the manoeuvre; below PlannerLimits::delta_min it inserts one via point (two
-// cubic segments with a common position and velocity) and, if that still does not lift δ
-// above the limit, refuses the plan with Status::kPlanSingular.
+// δ = ‖x‖ over the manoeuvre exactly (‖x‖² is a polynomial of degree 6: its critical points,
+// isolated through its derivatives); below PlannerLimits::delta_min (plus the rounding of x)
+// it inserts one via point (two cubic segments with a common position and velocity) and, if
+// that still does not lift δ above the limit, refuses the plan with Status::kPlanSingular.
 #pragma once
 
 #include <array>
@@ -69,9 +70,12 @@ struct CubicSegment {
   // (67), (72), (73) at time t_s (clamped to the segment).
   void evaluate(double t_s, Vec3& x, Vec3& x_dot, Vec3& tau) const noexcept;
   // min over the segment of ‖x(t)‖ and where it occurs; NaN when ‖x‖ is not finite somewhere
-  // on it (overflow). Every stretch between the coarse samples that could dip below
-  // certify_below (by a bound on ‖ẋ‖) is searched as well.
-  void min_norm(double& delta_min, double& t_at_min_s, double certify_below = 0.0) const noexcept;
+  // on it (overflow). Exact up to rounding: ‖x‖² is a polynomial of degree 6 whose critical
+  // points are isolated through its derivatives (bounded, no sampling, no allocation).
+  void min_norm(double& delta_min, double& t_at_min_s) const noexcept;
+  // A bound on the rounding error of ‖x‖ as evaluate() and min_norm() compute it on the
+  // segment: 16 ε times the sum of the norms of the cubic's terms at its end.
+  double rounding_bound() const noexcept;
 };
 
 class ReorientationPlan {
@@ -96,7 +100,9 @@ class ReorientationPlan {
   void clear() noexcept { n_segments_ = 0; }
 
  private:
-  void measure_delta(double certify_below) noexcept;
+  // Sets delta_min_ over the segments (NaN: unusable) and says whether it clears
+  // delta_limit by twice the rounding bound.
+  bool measure_delta(double delta_limit) noexcept;
 
   BoundaryConditions bc_{};
   std::array<CubicSegment, kMaxSegments> seg_{};

@@ -25,6 +25,11 @@ inline constexpr double kMinDirectionNorm = 1e-12;
 Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddot,
                           UnitVectorMotion& out) noexcept;
 
+// The same for inputs known to be finite, with δ = ‖ξ‖ already computed (xi.norm()) by the
+// caller: the same results and statuses without the input check and the second norm.
+Status unit_vector_motion_of_finite(const Vec3& xi, double delta, const Vec3& xi_dot,
+                                    const Vec3& xi_ddot, UnitVectorMotion& out) noexcept;
+
 // −a×(a×v) = (I − a aᵀ) v: the part of v perpendicular to the unit vector a.
 Vec3 perpendicular_part(const Vec3& a_unit, const Vec3& v) noexcept;
 

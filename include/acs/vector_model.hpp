@@ -42,6 +42,12 @@ struct VectorState {
 VectorState vector_state(const Quat& lambda_RB, const Vec3& omega_BI_B,
                          const ReferenceFrameMotion& frame, const TargetInRef& target) noexcept;
 
+// vector_state() for a reference frame turning at a constant rate about its z axis
+// (ω_R^RI = (0, 0, rate_rad_s), ω̇_R^RI = 0: the Greenwich frame, or I itself with rate 0):
+// the same results with fewer operations, written into s (every field).
+void vector_state_z_spin(const Quat& lambda_RB, const Vec3& omega_BI_B, double rate_rad_s,
+                         const TargetInRef& target, VectorState& s) noexcept;
+
 // Replaces q_B by one obtained elsewhere (a direction sensor) and recomputes (20) and (23)
 // from it, keeping the mapped reference derivatives and the rates of s. q_B unit.
 void replace_body_direction(VectorState& s, const Vec3& q_B) noexcept;

@@ -2,7 +2,8 @@
 # plots through gnuplot run as a child process.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
-add_executable(acs_sim main.cpp outputs.cpp plots.cpp faults_cli.cpp campaign.cpp)
+add_executable(acs_sim main.cpp options.cpp runner.cpp run_in_process.cpp run_dds.cpp summary.cpp
+  outputs.cpp plots.cpp faults_cli.cpp campaign.cpp)
 target_link_libraries(acs_sim PRIVATE acs::sim_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(ACS_WITH_DDS)
   target_link_libraries(acs_sim PRIVATE acs::sim_bridge)

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
 #include <thread>
 
 #include "acs_sim/inprocess_port.hpp"
@@ -165,7 +166,7 @@ bool perturb_case(const ScenarioSpec& base, const CampaignRanges& r, std::uint64
   sc.navigation.velocity_sigma_m_s *= ns;
   const double ts = U(r.torque_scale_min, r.torque_scale_max);
   ctl.torque_limit_B_Nm *= ts;
-  if (sim.actuator.torque_limit_Nm.maxCoeff() < 1e6) {
+  if (!default_torque_limit(sim.actuator)) {  // a scenario's own actuator scales with it
     sim.actuator.torque_limit_Nm *= ts;
   }
   sim.seed = seed;
@@ -177,57 +178,81 @@ bool perturb_case(const ScenarioSpec& base, const CampaignRanges& r, std::uint64
   return true;
 }
 
-int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
-  std::string why;
-  if (!opt.ranges.validate(&why)) {
-    std::fprintf(stderr, "acs_sim: %s\n", why.c_str());
-    return 2;
+namespace {
+
+using json = nlohmann::ordered_json;
+
+// The figures of a classified campaign.
+struct Tally {
+  bool reorient = false;
+  double deadline_s = 0.0;
+  unsigned jobs = 1;
+  double wall_s = 0.0;
+  std::uint64_t counted = 0, passed = 0, excluded = 0, errors = 0;
+  std::vector<double> settle;                 // sorted
+  std::vector<const CaseResult*> worst_first;
+  double rate() const {
+    return counted > 0 ? static_cast<double>(passed) / static_cast<double>(counted) : 0.0;
   }
-  const bool reorient = has_reorient(base);
-  const double deadline = opt.deadline_s > 0.0 ? opt.deadline_s : base.sim.duration_s;
-  if (deadline > base.sim.duration_s) {
-    std::fprintf(stderr, "acs_sim: --campaign-deadline %g s is after the end of the run (%g s)\n",
-                 deadline, base.sim.duration_s);
-    return 2;
+  double pct(double p) const {
+    return settle.empty()
+               ? 0.0
+               : settle[static_cast<std::size_t>(p * static_cast<double>(settle.size() - 1))];
   }
-  const unsigned jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<CaseResult> results(opt.cases);
+  double settle_max() const { return settle.empty() ? 0.0 : settle.back(); }
+};
+
+// One case, in process, under the campaign's wall-clock deadline.
+void run_case(const ScenarioSpec& base, const CampaignOptions& opt, std::uint64_t k,
+              std::chrono::steady_clock::time_point wall_deadline, CaseResult& cr) {
+  cr.index = k;
+  cr.seed = case_seed(opt.seed, k);
+  if (std::chrono::steady_clock::now() > wall_deadline) {
+    cr.error = "not run: --max-wall-s reached";
+    return;
+  }
+  ScenarioSpec spec;
+  std::string err;
+  if (!perturb_case(base, opt.ranges, cr.seed, spec, &err)) {
+    cr.error = err;
+    return;
+  }
+  InProcessPort port;
+  auto sim = std::make_unique<Simulation>();
+  if (!port.configure(spec.task.controller) || !sim->configure(spec.sim, port, &err)) {
+    cr.error = err.empty() ? "controller configuration rejected" : err;
+    return;
+  }
+  try {
+    while (!sim->done()) {
+      const StepRecord& r = sim->step();
+      if ((r.step & 255u) == 0 && std::chrono::steady_clock::now() > wall_deadline) {
+        throw std::runtime_error("stopped by --max-wall-s");
+      }
+    }
+    cr.ran = true;
+  } catch (const std::exception& ex) {
+    cr.error = std::string("run failed: ") + ex.what();
+  }
+  cr.summary = sim->summary();
+  cr.plans_refused = port.controller().counters().plans_refused;
+}
+
+// Every case on `jobs` threads, with a progress bar on a terminal; returns the wall time.
+double run_cases(const ScenarioSpec& base, const CampaignOptions& opt, unsigned jobs,
+                 std::vector<CaseResult>& results) {
   std::atomic<std::uint64_t> next{0}, done{0};
   const auto t0 = std::chrono::steady_clock::now();
-
+  const auto wall_deadline =
+      t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+               std::chrono::duration<double>(opt.max_wall_s));
   auto worker = [&]() {
     for (;;) {
       const std::uint64_t k = next.fetch_add(1);
       if (k >= opt.cases) {
         return;
       }
-      CaseResult& cr = results[k];
-      cr.index = k;
-      cr.seed = case_seed(opt.seed, k);
-      ScenarioSpec spec;
-      std::string err;
-      if (!perturb_case(base, opt.ranges, cr.seed, spec, &err)) {
-        cr.error = err;
-        done.fetch_add(1);
-        continue;
-      }
-      InProcessPort port;
-      auto sim = std::make_unique<Simulation>();
-      if (!port.configure(spec.task.controller) || !sim->configure(spec.sim, port, &err)) {
-        cr.error = err.empty() ? "controller configuration rejected" : err;
-        done.fetch_add(1);
-        continue;
-      }
-      try {
-        while (!sim->done()) {
-          (void)sim->step();
-        }
-        cr.ran = true;
-      } catch (const std::exception& ex) {
-        cr.error = std::string("run failed: ") + ex.what();
-      }
-      cr.summary = sim->summary();
-      cr.plans_refused = port.controller().counters().plans_refused;
+      run_case(base, opt, k, wall_deadline, results[k]);
       done.fetch_add(1);
     }
   };
@@ -256,22 +281,22 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
                  std::string(30, '#').c_str(), static_cast<unsigned long long>(opt.cases),
                  static_cast<unsigned long long>(opt.cases));
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
-  // Classification.
-  const double thr = base.sim.psi_threshold_deg;
-  std::uint64_t counted = 0, passed = 0, excluded = 0, errors = 0;
-  std::vector<double> settle;
+// Success, exclusion and the worst-case order of every case.
+void classify(std::vector<CaseResult>& results, const CampaignOptions& opt, double thr,
+              Tally& t) {
   for (CaseResult& c : results) {
     const Summary& s = c.summary;
     if (!c.ran) {
-      ++errors;
+      ++t.errors;
       c.success = false;
       c.score = 1e9;
-      ++counted;
+      ++t.counted;
       continue;
     }
-    if (reorient) {
+    if (t.reorient) {
       if (c.plans_refused > 0 || s.commands_refused > 0) {
         c.excluded = true;
         c.excluded_why = "plan refused by the planner";
@@ -283,53 +308,43 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
         c.excluded = true;
         c.excluded_why = "initial psi inside the antipodal cone";
       }
-      c.success = s.settled && s.settle_time_s <= deadline;
+      c.success = s.settled && s.settle_time_s <= t.deadline_s;
       c.score = c.success ? s.settle_time_s : 1e6 + s.psi_final_deg;
     }
     if (s.settled) {
-      settle.push_back(s.settle_time_s);
+      t.settle.push_back(s.settle_time_s);
     }
     if (c.excluded) {
-      ++excluded;
+      ++t.excluded;
     } else {
-      ++counted;
-      passed += c.success ? 1 : 0;
+      ++t.counted;
+      t.passed += c.success ? 1 : 0;
     }
   }
-  std::vector<const CaseResult*> order;
   for (const CaseResult& c : results) {
-    order.push_back(&c);
+    t.worst_first.push_back(&c);
   }
-  std::sort(order.begin(), order.end(),
+  std::sort(t.worst_first.begin(), t.worst_first.end(),
             [](const CaseResult* a, const CaseResult* b) { return a->score > b->score; });
-  std::sort(settle.begin(), settle.end());
-  auto pct = [&settle](double p) {
-    return settle.empty() ? 0.0
-                          : settle[static_cast<std::size_t>(p * static_cast<double>(settle.size() - 1))];
-  };
+  std::sort(t.settle.begin(), t.settle.end());
+}
 
-  std::error_code ec;
-  std::filesystem::create_directories(opt.out_dir, ec);
-  if (ec) {
-    std::fprintf(stderr, "acs_sim: %s: cannot create the output directory: %s\n",
-                 opt.out_dir.c_str(), ec.message().c_str());
-    return 1;
+void write_case_table(const std::string& path, const std::vector<CaseResult>& results) {
+  std::ofstream csv(path);
+  csv << "case,seed,psi0_deg,psi_final_deg,settled,settle_time_s,max_torque_Nm,torque_energy,"
+         "terminal_error_deg,plans_refused,excluded,success,error\n";
+  for (const CaseResult& c : results) {
+    const Summary& s = c.summary;
+    csv << c.index << ',' << c.seed << ',' << fmt_g(s.psi0_deg) << ',' << fmt_g(s.psi_final_deg)
+        << ',' << (s.settled ? 1 : 0) << ',' << fmt_g(s.settle_time_s) << ','
+        << fmt_g(s.max_torque_Nm) << ',' << fmt_g(s.torque_energy) << ','
+        << (s.has_terminal ? fmt_g(s.terminal_error_deg) : "") << ',' << c.plans_refused << ','
+        << (c.excluded ? 1 : 0) << ',' << (c.success ? 1 : 0) << ',' << c.error << '\n';
   }
-  // Per-case table.
-  {
-    std::ofstream csv(opt.out_dir + "/campaign.csv");
-    csv << "case,seed,psi0_deg,psi_final_deg,settled,settle_time_s,max_torque_Nm,torque_energy,"
-           "terminal_error_deg,plans_refused,excluded,success,error\n";
-    for (const CaseResult& c : results) {
-      const Summary& s = c.summary;
-      csv << c.index << ',' << c.seed << ',' << fmt_g(s.psi0_deg) << ',' << fmt_g(s.psi_final_deg)
-          << ',' << (s.settled ? 1 : 0) << ',' << fmt_g(s.settle_time_s) << ','
-          << fmt_g(s.max_torque_Nm) << ',' << fmt_g(s.torque_energy) << ','
-          << (s.has_terminal ? fmt_g(s.terminal_error_deg) : "") << ',' << c.plans_refused << ','
-          << (c.excluded ? 1 : 0) << ',' << (c.success ? 1 : 0) << ',' << c.error << '\n';
-    }
-  }
-  using json = nlohmann::ordered_json;
+}
+
+void write_report(const std::string& path, const ScenarioSpec& base, const CampaignOptions& opt,
+                  const std::vector<CaseResult>& results, const Tally& t) {
   auto case_json = [&](const CaseResult& c) {
     const Summary& s = c.summary;
     return json{{"case", c.index},
@@ -348,8 +363,8 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
                               "(same --campaign-* ranges)"}};
   };
   json worst = json::array();
-  for (std::size_t i = 0; i < order.size() && i < 5; ++i) {
-    worst.push_back(case_json(*order[i]));
+  for (std::size_t i = 0; i < t.worst_first.size() && i < 5; ++i) {
+    worst.push_back(case_json(*t.worst_first[i]));
   }
   json failures = json::array();
   for (const CaseResult& c : results) {
@@ -357,23 +372,22 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
       failures.push_back(case_json(c));
     }
   }
-  const double rate = counted > 0 ? static_cast<double>(passed) / static_cast<double>(counted) : 0.0;
   const auto& R = opt.ranges;
   json rep = {
       {"scenario", base.name},
       {"scenario_file", base.path},
-      {"kind", reorient ? "reorientation (Theorem 2)" : "stabilization (Theorem 1)"},
+      {"kind", t.reorient ? "reorientation (Theorem 2)" : "stabilization (Theorem 1)"},
       {"cases", opt.cases},
       {"campaign_seed", opt.seed},
-      {"jobs", jobs},
-      {"wall_s", wall_s},
+      {"jobs", t.jobs},
+      {"wall_s", t.wall_s},
       {"success_criterion",
-       reorient ? "terminal error at t1 and final psi below psi_threshold_deg; cases whose plan "
-                  "the planner refuses are excluded"
-                : "psi enters and stays below psi_threshold_deg by the deadline; cases starting "
-                  "inside the antipodal cone are excluded"},
-      {"psi_threshold_deg", thr},
-      {"deadline_s", deadline},
+       t.reorient ? "terminal error at t1 and final psi below psi_threshold_deg; cases whose plan "
+                    "the planner refuses are excluded"
+                  : "psi enters and stays below psi_threshold_deg by the deadline; cases starting "
+                    "inside the antipodal cone are excluded"},
+      {"psi_threshold_deg", base.sim.psi_threshold_deg},
+      {"deadline_s", t.deadline_s},
       {"ranges",
        {{"rate_max_rad_s", R.rate_max_rad_s},
         {"inertia_spread", R.inertia_spread},
@@ -384,66 +398,108 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
         {"antipodal_cone_deg", R.antipodal_cone_deg},
         {"random_attitude", R.randomize_attitude},
         {"random_target", R.randomize_target}}},
-      {"counted", counted},
-      {"passed", passed},
-      {"excluded", excluded},
-      {"errors", errors},
-      {"success_rate", rate},
-      {"settle_time_s", {{"n", settle.size()}, {"p50", pct(0.5)}, {"p95", pct(0.95)}, {"max", settle.empty() ? 0.0 : settle.back()}}},
+      {"counted", t.counted},
+      {"passed", t.passed},
+      {"excluded", t.excluded},
+      {"errors", t.errors},
+      {"success_rate", t.rate()},
+      {"settle_time_s", {{"n", t.settle.size()}, {"p50", t.pct(0.5)}, {"p95", t.pct(0.95)}, {"max", t.settle_max()}}},
       {"worst", worst},
       {"failures", failures},
   };
-  std::ofstream(opt.out_dir + "/campaign.json") << rep.dump(2) << '\n';
+  std::ofstream(path) << rep.dump(2) << '\n';
+}
 
-  // Histogram of settle times (gnuplot).
-  if (opt.plots && !settle.empty()) {
-    {
-      std::ofstream d(opt.out_dir + "/settle_times.dat");
-      for (double v : settle) d << fmt_g(v) << '\n';
-    }
-    const double span = std::max(1.0, settle.back() - settle.front());
-    const double bin = std::max(1.0, std::ceil(span / 40.0));
-    std::ofstream gp(opt.out_dir + "/settle_hist.gp");
-    gp << "set terminal pngcairo size 900,540\nset output '" << opt.out_dir << "/settle_hist.png'\n"
-       << "set title 'Monte Carlo " << base.name << ": settle time (psi < " << thr << " deg), "
-       << settle.size() << " of " << opt.cases << " cases'\n"
-       << "set xlabel 'settle time [s]'\nset ylabel 'cases'\nset style fill solid 0.6\nset grid\n"
-       << "bin = " << bin << "\nbinc(x) = bin * floor(x / bin) + bin / 2.0\n"
-       << "plot '" << opt.out_dir << "/settle_times.dat' using (binc($1)):(1.0) smooth freq with boxes title 'cases'\n";
-    gp.close();
-    const std::string cmd = "gnuplot '" + opt.out_dir + "/settle_hist.gp' > '" + opt.out_dir +
-                            "/gnuplot.log' 2>&1";
-    if (std::system(cmd.c_str()) != 0) {
-      std::fprintf(stderr, "acs_sim: warning: gnuplot failed (see %s/gnuplot.log): no settle_hist.png\n",
-                   opt.out_dir.c_str());
-    }
+// Histogram of settle times (gnuplot).
+void plot_settle_times(const ScenarioSpec& base, const CampaignOptions& opt, const Tally& t) {
+  const std::vector<double>& settle = t.settle;
+  {
+    std::ofstream d(opt.out_dir + "/settle_times.dat");
+    for (double v : settle) d << fmt_g(v) << '\n';
   }
+  const double span = std::max(1.0, settle.back() - settle.front());
+  const double bin = std::max(1.0, std::ceil(span / 40.0));
+  std::ofstream gp(opt.out_dir + "/settle_hist.gp");
+  gp << "set terminal pngcairo size 900,540\nset output '" << opt.out_dir << "/settle_hist.png'\n"
+     << "set title 'Monte Carlo " << base.name << ": settle time (psi < " << base.sim.psi_threshold_deg
+     << " deg), " << settle.size() << " of " << opt.cases << " cases'\n"
+     << "set xlabel 'settle time [s]'\nset ylabel 'cases'\nset style fill solid 0.6\nset grid\n"
+     << "bin = " << bin << "\nbinc(x) = bin * floor(x / bin) + bin / 2.0\n"
+     << "plot '" << opt.out_dir << "/settle_times.dat' using (binc($1)):(1.0) smooth freq with boxes title 'cases'\n";
+  gp.close();
+  const std::string cmd = "gnuplot '" + opt.out_dir + "/settle_hist.gp' > '" + opt.out_dir +
+                          "/gnuplot.log' 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "acs_sim: warning: gnuplot failed (see %s/gnuplot.log): no settle_hist.png\n",
+                 opt.out_dir.c_str());
+  }
+}
 
-  // Short table.
+void print_table(const ScenarioSpec& base, const CampaignOptions& opt, const Tally& t) {
   std::printf("campaign %s: %llu cases (%s), %u jobs, %.1f s wall\n", base.name.c_str(),
-              static_cast<unsigned long long>(opt.cases), reorient ? "reorientation" : "stabilization",
-              jobs, wall_s);
+              static_cast<unsigned long long>(opt.cases), t.reorient ? "reorientation" : "stabilization",
+              t.jobs, t.wall_s);
   std::printf("  success       %llu / %llu counted (%.2f %%), %llu excluded (%s), %llu errors\n",
-              static_cast<unsigned long long>(passed), static_cast<unsigned long long>(counted),
-              100.0 * rate, static_cast<unsigned long long>(excluded),
-              reorient ? "plan refused" : "antipodal cone", static_cast<unsigned long long>(errors));
-  std::printf("  settle time   p50 %.1f s, p95 %.1f s, max %.1f s (%zu settled)\n", pct(0.5),
-              pct(0.95), settle.empty() ? 0.0 : settle.back(), settle.size());
+              static_cast<unsigned long long>(t.passed), static_cast<unsigned long long>(t.counted),
+              100.0 * t.rate(), static_cast<unsigned long long>(t.excluded),
+              t.reorient ? "plan refused" : "antipodal cone", static_cast<unsigned long long>(t.errors));
+  std::printf("  settle time   p50 %.1f s, p95 %.1f s, max %.1f s (%zu settled)\n", t.pct(0.5),
+              t.pct(0.95), t.settle_max(), t.settle.size());
   std::printf("  worst cases   (rerun one: acs_sim --scenario %s --case-seed SEED, same --campaign-* ranges)\n",
               base.path.c_str());
-  for (std::size_t i = 0; i < order.size() && i < 5; ++i) {
-    const CaseResult& c = *order[i];
+  for (std::size_t i = 0; i < t.worst_first.size() && i < 5; ++i) {
+    const CaseResult& c = *t.worst_first[i];
     std::printf("    case %-6llu seed %-20llu psi0 %7.2f deg  final %.3e deg  %s%s%s\n",
                 static_cast<unsigned long long>(c.index), static_cast<unsigned long long>(c.seed),
                 c.summary.psi0_deg, c.summary.psi_final_deg,
-                reorient ? ("terminal " + fmt_g(c.summary.terminal_error_deg) + " deg").c_str()
-                         : (c.summary.settled ? ("settled " + fmt_g(c.summary.settle_time_s) + " s").c_str()
-                                              : "not settled"),
+                t.reorient ? ("terminal " + fmt_g(c.summary.terminal_error_deg) + " deg").c_str()
+                           : (c.summary.settled ? ("settled " + fmt_g(c.summary.settle_time_s) + " s").c_str()
+                                                : "not settled"),
                 c.success ? "" : " FAIL", c.excluded ? (" (excluded: " + c.excluded_why + ")").c_str() : "");
   }
   std::printf("  outputs       %s/ (campaign.json, campaign.csv%s)\n", opt.out_dir.c_str(),
-              opt.plots && !settle.empty() ? ", settle_hist.png" : "");
-  return passed == counted && errors == 0 ? 0 : 1;
+              opt.plots && !t.settle.empty() ? ", settle_hist.png" : "");
+}
+
+}  // namespace
+
+int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
+  std::string why;
+  if (!opt.ranges.validate(&why)) {
+    std::fprintf(stderr, "acs_sim: %s\n", why.c_str());
+    return 2;
+  }
+  Tally t;
+  t.reorient = has_reorient(base);
+  t.deadline_s = opt.deadline_s > 0.0 ? opt.deadline_s : base.sim.duration_s;
+  if (t.deadline_s > base.sim.duration_s) {
+    std::fprintf(stderr, "acs_sim: --campaign-deadline %g s is after the end of the run (%g s)\n",
+                 t.deadline_s, base.sim.duration_s);
+    return 2;
+  }
+  t.jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<CaseResult> results(opt.cases);
+  t.wall_s = run_cases(base, opt, t.jobs, results);
+  classify(results, opt, base.sim.psi_threshold_deg, t);
+
+  std::error_code ec;
+  std::filesystem::create_directories(opt.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "acs_sim: %s: cannot create the output directory: %s\n",
+                 opt.out_dir.c_str(), ec.message().c_str());
+    return 1;
+  }
+  write_case_table(opt.out_dir + "/campaign.csv", results);
+  write_report(opt.out_dir + "/campaign.json", base, opt, results, t);
+  if (opt.plots && !t.settle.empty()) {
+    plot_settle_times(base, opt, t);
+  }
+  print_table(base, opt, t);
+  if (t.wall_s > opt.max_wall_s) {
+    std::fprintf(stderr, "acs_sim: campaign %s stopped by --max-wall-s %g: cases not finished are "
+                         "errors\n", base.name.c_str(), opt.max_wall_s);
+  }
+  return t.passed == t.counted && t.errors == 0 ? 0 : 1;
 }
 
 }  // namespace acs::sim::app

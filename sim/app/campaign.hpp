@@ -36,6 +36,7 @@ struct CampaignOptions {
   std::string out_dir;
   bool progress = true;
   bool plots = true;
+  double max_wall_s = 3600.0;          // --max-wall-s: cases not finished by then are errors
   CampaignRanges ranges{};
 };
 

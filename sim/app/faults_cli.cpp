@@ -1,5 +1,7 @@
 #include "faults_cli.hpp"
 
+#include "acs_sim/simulation.hpp"
+
 #include <cstdio>
 
 namespace acs::sim::app {
@@ -39,7 +41,7 @@ void add_fault_options(CLI::App& app, FaultConfig& cfg) {
       ->group(g)->check(prob)->type_name("P");
   app.add_option("--fault-outage-at", cfg.outage_at_s,
                  "Simulated time (s) at which the simulator stops sending for --fault-outage wall seconds")
-      ->group(g)->check(CLI::NonNegativeNumber)->type_name("S");
+      ->group(g)->check(CLI::Range(0.0, acs::sim::kMaxDurationS))->type_name("S");
   app.add_option("--fault-outage", cfg.outage_s,
                  "Length of the outage in wall seconds (longer than the task's sample_timeout_s: "
                  "the task must go SAFE and recover)")

@@ -181,22 +181,46 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
         {"round_trip_max_s", d.lockstep ? json(d.round_trip_max_s) : json(nullptr)},
         {"cycles_per_s", d.lockstep ? json(d.cycles_per_s) : json(nullptr)},
     };
+    dds["controller"] = {
+        {"torque_writers_seen", d.torque_writers_seen},
+        {"controller_switches", d.controller_switches},
+        {"torques_other_writer", d.torques_other_writer},
+        {"health_other_writer", d.health_other_writer},
+        {"second_controller", d.second_controller},
+        {"no_answer", d.no_answer},
+    };
+    json cmds = json::array();
+    for (const CommandInfo& ci : d.commands) {
+      cmds.push_back({{"counter", ci.counter},
+                      {"kind", ci.kind},
+                      {"acknowledged", ci.acknowledged},
+                      {"status", ci.acknowledged ? json(ci.status) : json(nullptr)}});
+    }
+    dds["commands"] = {
+        {"sent", d.commands_sent},
+        {"accepted", d.commands_accepted},
+        {"refused", d.commands_refused},
+        {"unacknowledged", d.commands_unacknowledged},
+        {"list", cmds},
+    };
     if (d.have_health) {
-      dds["task"] = {
-          {"cycles", d.task_cycles},
-          {"cycle_slips", d.task_cycle_slips},
-          {"max_exec_s", d.task_max_exec_s},
-          {"max_wake_late_s", d.task_max_wake_late_s},
-          {"samples_received", d.task_samples_received},
-          {"samples_stale", d.task_samples_stale},
-          {"samples_rejected", d.task_samples_rejected},
-          {"samples_out_of_order", d.task_samples_out_of_order},
-          {"samples_missing", d.task_samples_missing},
-          {"commands_accepted", d.task_commands_accepted},
-          {"commands_rejected", d.task_commands_rejected},
-          {"link_losses", d.task_link_losses},
-          {"safe_entries", d.task_safe_entries},
-      };
+      // Every counter of the task's health list (acs/task/health.hpp), by its own name, then
+      // the derived seconds and the fields around the list.
+      json t = json::object();
+#define ACS_SIM_HEALTH_JSON(name, type, doc) t[#name] = d.task.name;
+      ACS_TASK_HEALTH_COUNTERS(ACS_SIM_HEALTH_JSON)
+#undef ACS_SIM_HEALTH_JSON
+      t["max_exec_s"] = static_cast<double>(d.task.max_exec_ns) * 1e-9;
+      t["max_wake_late_s"] = static_cast<double>(d.task.max_wake_late_ns) * 1e-9;
+      t["link_ok"] = d.task.link_ok;
+      t["mode"] = acs::to_string(static_cast<acs::Mode>(d.task_mode));
+      t["safe_entries"] = d.task_safe_entries;
+      t["saturation_count"] = d.task_saturation_count;
+      t["last_command_counter"] = d.task_last_command_counter;
+      t["last_command_status"] = acs::to_string(static_cast<acs::Status>(d.task_last_command_status));
+      t["sample_writers_alive"] = d.task_sample_writers_alive;
+      t["commands_refused_sender"] = d.task_commands_refused_sender;
+      dds["task"] = t;
     } else {
       dds["task"] = nullptr;
     }

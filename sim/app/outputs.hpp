@@ -3,9 +3,11 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "acs/task/health.hpp"
 #include "acs_sim/scenario.hpp"
 #include "acs_sim/simulation.hpp"
 
@@ -33,9 +35,17 @@ class TelemetryWriter {
   void flush();
   std::FILE* f_ = nullptr;
   std::string buf_;
-  Vec3 limit_ = Vec3::Constant(1e9);
+  Vec3 limit_ = Vec3::Constant(kDefaultTorqueLimitNm);
   std::uint64_t rows_ = 0;
   bool write_error_ = false;
+};
+
+// One ModeCommand as the task acknowledged it (DDS modes).
+struct CommandInfo {
+  std::uint64_t counter = 0;
+  std::string kind;                 // STANDBY, STABILIZE, REORIENT, SAFE, ...
+  bool acknowledged = false;
+  std::string status;               // acs::Status name ("ok" = accepted); "" if unacknowledged
 };
 
 // The controller across DDS: the exchange as the simulator measured it and the task's last
@@ -52,20 +62,29 @@ struct DdsInfo {
   double round_trip_p99_s = 0.0;
   double round_trip_max_s = 0.0;
   double cycles_per_s = 0.0;        // lockstep: control cycles per wall second
+  // One controller (acs_sim/dds_port.hpp).
+  std::uint32_t torque_writers_seen = 0;
+  std::uint32_t controller_switches = 0;
+  std::uint64_t torques_other_writer = 0;
+  std::uint64_t health_other_writer = 0;
+  bool second_controller = false;
+  bool no_answer = false;
+  // Commands, as acknowledged by the task's health.
+  std::uint64_t commands_sent = 0;
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_refused = 0;
+  std::uint64_t commands_unacknowledged = 0;
+  std::vector<CommandInfo> commands;
+  // The task's last ControllerHealth: its counters (the list of acs/task/health.hpp) and the
+  // fields around them.
   bool have_health = false;
-  std::uint64_t task_cycles = 0;
-  std::uint64_t task_cycle_slips = 0;
-  double task_max_exec_s = 0.0;
-  double task_max_wake_late_s = 0.0;
-  std::uint64_t task_samples_received = 0;
-  std::uint64_t task_samples_stale = 0;
-  std::uint64_t task_samples_rejected = 0;
-  std::uint64_t task_samples_out_of_order = 0;
-  std::uint64_t task_samples_missing = 0;
-  std::uint64_t task_commands_accepted = 0;
-  std::uint64_t task_commands_rejected = 0;
-  std::uint64_t task_link_losses = 0;
+  acs::task::TaskHealth task{};
+  std::uint8_t task_mode = 0;
+  std::uint64_t task_saturation_count = 0;
   std::uint64_t task_safe_entries = 0;
+  std::uint64_t task_last_command_counter = 0;
+  std::uint8_t task_last_command_status = 0;
+  std::uint32_t task_sample_writers_alive = 0;
   // DDS Security profile (acs_sim --security): what the writer pins refused.
   bool secure = false;
   std::string pinned_controller_prefix;          // GUID prefix bytes 0..5, hex

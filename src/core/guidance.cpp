@@ -20,10 +20,22 @@ double earth_rotation_angle(double t_s, const EarthModel& earth) noexcept {
   return earth.theta0_rad + earth.rate_rad_s * t_s;
 }
 
+namespace {
+
+// Corrected (48) with ‖r_G‖ known and ω = (0, 0, θ̇) written out: the operations of the cross
+// products in two_body_accel_rotating() without their products by zero (same results).
+//   −ω×(ω×r) = (θ̇(θ̇ r_x), θ̇(θ̇ r_y), 0),   −2 ω×v = (2θ̇ v_y, −2θ̇ v_x, 0)
+Vec3 two_body_accel_z(const Vec3& r_G, double r, const Vec3& v_G, const EarthModel& earth) noexcept {
+  const double w = earth.rate_rad_s;
+  const double k = -earth.mu_m3_s2 / (r * r * r);
+  return Vec3(k * r_G.x() + w * (w * r_G.x()) + 2.0 * (w * v_G.y()),
+              k * r_G.y() + w * (w * r_G.y()) - 2.0 * (w * v_G.x()), k * r_G.z());
+}
+
+}  // namespace
+
 Vec3 two_body_accel_rotating(const Vec3& r_G, const Vec3& v_G, const EarthModel& earth) noexcept {
-  const Vec3 w(0.0, 0.0, earth.rate_rad_s);
-  const double r = r_G.norm();
-  return -earth.mu_m3_s2 / (r * r * r) * r_G - w.cross(w.cross(r_G)) - 2.0 * w.cross(v_G);
+  return two_body_accel_z(r_G, r_G.norm(), v_G, earth);
 }
 
 void inertial_guidance(const Vec3& q_I, const Quat& lambda_IB, GuidanceOutput& out) noexcept {
@@ -38,25 +50,33 @@ void inertial_guidance(const Vec3& q_I, const Quat& lambda_IB, GuidanceOutput& o
 Status ground_station_guidance(const Vec3& s_G, const Vec3& r_G, const Vec3& v_G, double t_s,
                                const EarthModel& earth, const Quat& lambda_IB,
                                double min_range_m, GuidanceOutput& out) noexcept {
-  if (!all_finite(s_G) || !all_finite(r_G) || !all_finite(v_G) || !std::isfinite(t_s)) {
+  if (!all_finite(s_G, r_G, v_G) || !std::isfinite(t_s)) {
     return Status::kNonFinite;
   }
-  if (!(r_G.norm() >= 1000.0)) {
+  const double r = r_G.norm();
+  if (!(r >= 1000.0)) {
     return Status::kZeroVector;
   }
   const Vec3 xi_G = s_G - r_G;                                      // (45), corrected
-  const Vec3 xi_dot_G = -v_G;                                       // (46)
-  const Vec3 xi_ddot_G = -two_body_accel_rotating(r_G, v_G, earth);  // (47), (48)
-  if (!(xi_G.norm() >= min_range_m)) {
+  const double range = xi_G.norm();
+  if (!(range >= min_range_m)) {
     return Status::kZeroVector;
   }
+  const Vec3 xi_dot_G = -v_G;                                       // (46)
+  const Vec3 xi_ddot_G = -two_body_accel_z(r_G, r, v_G, earth);     // (47), (48)
   UnitVectorMotion m;                                               // (49), (56)–(58)
-  const Status st = unit_vector_motion(xi_G, xi_dot_G, xi_ddot_G, m);
+  const Status st = unit_vector_motion_of_finite(xi_G, range, xi_dot_G, xi_ddot_G, m);
   if (st != Status::kOk) {
     return st;
   }
-  const Quat lambda_IG = about_z(earth_rotation_angle(t_s, earth));
-  out.lambda_RB = compose(lambda_IG.conjugate(), lambda_IB);        // Λ_GB = Λ_GI ∘ Λ_IB
+  // Λ_GB = Λ_GI ∘ Λ_IB with Λ_GI = Λ̃_IG = cos θ/2 − sin θ/2 k (one sincos): the Hamilton
+  // product with the two zero components of Λ_GI left out.
+  const double h = 0.5 * earth_rotation_angle(t_s, earth);
+  const double c = std::cos(h);
+  const double sn = std::sin(h);
+  const Quat& b = lambda_IB;
+  out.lambda_RB = Quat(c * b.w() + sn * b.z(), c * b.x() + sn * b.y(), c * b.y() - sn * b.x(),
+                       c * b.z() - sn * b.w());
   out.frame.omega_RI_R = Vec3(0.0, 0.0, earth.rate_rad_s);
   out.frame.omega_RI_R_dot = Vec3::Zero();
   out.target.q_R = m.q;

@@ -6,8 +6,9 @@ TargetInertialMotion target_inertial_motion(const VectorState& s) noexcept {
   TargetInertialMotion m;
   const Vec3& w = s.omega_RI_B;
   m.q_dot_I_B = s.q_tilde_dot_B + w.cross(s.q_B);
-  m.q_ddot_I_B = s.q_tilde_ddot_B + s.omega_RI_dot_B.cross(s.q_B) + 2.0 * w.cross(s.q_tilde_dot_B) +
-                 w.cross(w.cross(s.q_B));
+  // 2 ω×q̃̇ + ω×(ω×q) = ω×(q̃̇ + (dq/dt)_I): one cross product fewer (as (23) in the model).
+  m.q_ddot_I_B = s.q_tilde_ddot_B + s.omega_RI_dot_B.cross(s.q_B) +
+                 w.cross(s.q_tilde_dot_B + m.q_dot_I_B);
   m.omega_t_B = s.q_B.cross(m.q_dot_I_B);
   m.omega_t_dot_B = s.q_B.cross(m.q_ddot_I_B);
   return m;

@@ -40,20 +40,30 @@ Quat about_z(double theta_rad) noexcept {
   return Quat(std::cos(h), 0.0, 0.0, std::sin(h));
 }
 
-// x·0 is 0 for every finite x and NaN for ±Inf and NaN: one multiply and compare a component.
-bool all_finite(const Vec3& v) noexcept { return ((v.array() * 0.0) == 0.0).all(); }
+// x·0 is ±0 for every finite x and NaN for ±Inf and NaN, so the sum of the products is ±0
+// exactly when every component is finite: multiplies, adds and one compare, no branch per
+// component (the step calls this a dozen times).
+bool all_finite(const Vec3& v) noexcept {
+  return v.x() * 0.0 + v.y() * 0.0 + v.z() * 0.0 == 0.0;
+}
 
-bool all_finite(const Quat& q) noexcept { return ((q.coeffs().array() * 0.0) == 0.0).all(); }
+bool all_finite(const Quat& q) noexcept {
+  return (q.w() * 0.0 + q.x() * 0.0) + (q.y() * 0.0 + q.z() * 0.0) == 0.0;
+}
 
 bool all_finite(const Mat3& m) noexcept {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (!std::isfinite(m(i, j))) {
-        return false;
-      }
-    }
-  }
-  return true;
+  return all_finite(Vec3(m.col(0)), Vec3(m.col(1)), Vec3(m.col(2)));
+}
+
+bool all_finite(const Vec3& a, const Vec3& b) noexcept {
+  return (a.x() * 0.0 + b.x() * 0.0) + (a.y() * 0.0 + b.y() * 0.0) + (a.z() * 0.0 + b.z() * 0.0) ==
+         0.0;
+}
+
+bool all_finite(const Vec3& a, const Vec3& b, const Vec3& c) noexcept {
+  return ((a.x() * 0.0 + b.x() * 0.0) + c.x() * 0.0) + ((a.y() * 0.0 + b.y() * 0.0) + c.y() * 0.0) +
+             ((a.z() * 0.0 + b.z() * 0.0) + c.z() * 0.0) ==
+         0.0;
 }
 
 Status normalize_checked(Quat& lambda, double renorm_tol) noexcept {
@@ -91,6 +101,46 @@ double angle_between(const Vec3& a_unit, const Vec3& b_unit) noexcept {
     return 3.14159265358979323846;  // undefined: report the worst case, never "aligned"
   }
   return std::atan2(s, c);
+}
+
+int angle_side(const Vec3& a_unit, const Vec3& b_unit, double threshold_rad) noexcept {
+  // With s = ‖a×b‖ and c = a·b (as angle_between), β = π − angle is compared with
+  // x = π − threshold (angle > threshold ⇔ β < x) through bounds lo ≤ β ≤ hi from atan's
+  // alternating series on [0, 1]: r − r³/3 ≤ atan r ≤ r − r³/3 + r⁵/5 for 0 ≤ r ≤ 1 (odd
+  // in r), within r⁵/5 of each other: 1e-6 rad for a 5° cone.
+  //   c < 0, s ≤ −c (angle ≥ 135°):  β = atan t,        t = s/(−c) ∈ [0, 1];
+  //   s ≥ |c|     (45° … 135°):      β = π/2 + atan r,  r = c/s ∈ [−1, 1];
+  //   c > s       (angle < 45°):     β > 3π/4.
+  // The margin is far above the rounding of s, c, the atan2 and π − threshold.
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kMargin = 1e-12;
+  const double s = a_unit.cross(b_unit).norm();
+  const double c = a_unit.dot(b_unit);
+  if (!(s * 0.0 + c * 0.0 == 0.0)) {
+    return 0;  // not finite: angle_between() says π
+  }
+  const double x = kPi - threshold_rad;  // a NaN threshold answers 0 below
+  double lo = 0.75 * kPi;
+  double hi = kPi;
+  if (c < 0.0 && s <= -c) {
+    const double t = s / -c;
+    const double t2 = t * t;
+    lo = t - t * t2 / 3.0;
+    hi = lo + t * t2 * t2 / 5.0;
+  } else if (x + kMargin < 0.25 * kPi) {
+    return -1;  // angle below 135°, β above π/4: far from a threshold near π (the usual case)
+  } else if (s >= std::fabs(c)) {
+    const double r = c / s;  // s > 0 here
+    const double r2 = r * r;
+    const double p3 = r - r * r2 / 3.0;
+    const double p5 = p3 + r * r2 * r2 / 5.0;
+    lo = 0.5 * kPi + std::fmin(p3, p5);
+    hi = 0.5 * kPi + std::fmax(p3, p5);
+  }
+  if (hi + kMargin < x) {
+    return 1;
+  }
+  return lo > x + kMargin ? -1 : 0;
 }
 
 }  // namespace acs

@@ -18,10 +18,14 @@ Vec3 any_perpendicular(const Vec3& a_unit) noexcept {
 
 Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddot,
                           UnitVectorMotion& out) noexcept {
-  if (!all_finite(xi) || !all_finite(xi_dot) || !all_finite(xi_ddot)) {
+  if (!all_finite(xi, xi_dot, xi_ddot)) {
     return Status::kNonFinite;
   }
-  const double delta = xi.norm();
+  return unit_vector_motion_of_finite(xi, xi.norm(), xi_dot, xi_ddot, out);
+}
+
+Status unit_vector_motion_of_finite(const Vec3& xi, double delta, const Vec3& xi_dot,
+                                    const Vec3& xi_ddot, UnitVectorMotion& out) noexcept {
   if (!(delta >= kMinDirectionNorm)) {
     return Status::kZeroVector;
   }
@@ -30,12 +34,12 @@ Status unit_vector_motion(const Vec3& xi, const Vec3& xi_dot, const Vec3& xi_ddo
   }
   const Vec3 q = xi / delta;
   const double delta_dot = q.dot(xi_dot);
-  // (A1): q̇ = −q × (q × ξ̇/δ)
-  const Vec3 q_dot = perpendicular_part(q, xi_dot / delta);
-  // (A2), corrected: q̈ = −q × (q × (ξ̈/δ − 2 δ̇/δ² ξ̇)) − ‖q̇‖² q
-  const Vec3 q_ddot =
-      perpendicular_part(q, xi_ddot / delta - (2.0 * delta_dot / (delta * delta)) * xi_dot) -
-      q_dot.squaredNorm() * q;
+  // (A1): q̇ = −q × (q × ξ̇/δ) = v − q (q·v), v = ξ̇/δ
+  const Vec3 v = xi_dot / delta;
+  const Vec3 q_dot = v - q * q.dot(v);
+  // (A2), corrected: q̈ = −q × (q × a) − ‖q̇‖² q, a = ξ̈/δ − 2 δ̇/δ² ξ̇
+  const Vec3 a = xi_ddot / delta - (2.0 * delta_dot / (delta * delta)) * xi_dot;
+  const Vec3 q_ddot = (a - q * q.dot(a)) - q_dot.squaredNorm() * q;
   // q is finite once δ is; an overflow in q̇ propagates into q̈ through ‖q̇‖², so checking q̈
   // and δ̇ covers every output.
   if (!all_finite(q_ddot) || !std::isfinite(delta_dot)) {

@@ -19,6 +19,23 @@ VectorState vector_state(const Quat& lambda_RB, const Vec3& omega_BI_B,
   return s;
 }
 
+void vector_state_z_spin(const Quat& lambda_RB, const Vec3& omega_BI_B, double rate_rad_s,
+                         const TargetInRef& target, VectorState& s) noexcept {
+  // vector_state() for ω_R^RI = (0, 0, rate), ω̇_R^RI = 0: C_BR ω_R^RI is the rate times C_BR's
+  // last column, and the mapped ω̇_R^RI is zero (the same results without products by zero).
+  const Mat3 C_BR = body_from_ref_matrix(lambda_RB);
+  s.omega_RI_B = C_BR.col(2) * rate_rad_s;
+  s.omega_RI_dot_B = Vec3::Zero();
+  s.omega_BR_B = omega_BI_B - s.omega_RI_B;
+  // The three target vectors mapped by one matrix product.
+  Mat3 q_R;
+  q_R << target.q_R, target.q_R_dot, target.q_R_ddot;
+  const Mat3 q_B = C_BR * q_R;
+  s.q_tilde_dot_B = q_B.col(1);     // (21)
+  s.q_tilde_ddot_B = q_B.col(2);    // (24)
+  replace_body_direction(s, q_B.col(0));
+}
+
 void replace_body_direction(VectorState& s, const Vec3& q_B) noexcept {
   s.q_B = q_B;
   s.q_B_dot = -s.omega_BR_B.cross(s.q_B) + s.q_tilde_dot_B;                      // (20)

@@ -86,6 +86,13 @@ bool Executive::init(const TaskConfig& cfg, Bus& bus, Clock& clock) noexcept {
 
 void Executive::handle_commands(std::int64_t now) noexcept {
   const int n = bus_->take_commands(commands_, Bus::kMaxTake);
+  if (n > 0 && gate_.has_active() && !gate_.active_gone() &&
+      !bus_->writer_alive(gate_.active_writer())) {
+    // The sensor stream has ended (its writer left the bus): judge these commands without
+    // its clock (a new run's REORIENT is timed on the new run's clock, not the old one's).
+    gate_.mark_active_gone();
+    controller_.resume_stream();
+  }
   for (int i = 0; i < n; ++i) {
     const ReceivedCommand& r = commands_[i];
     last_command_counter_ = r.msg.counter;

@@ -12,6 +12,7 @@ void SampleGate::reset() noexcept {
     s = Stream{};
   }
   active_ = -1;
+  active_gone_ = false;
   writers_seen_ = 0;
 }
 
@@ -83,6 +84,7 @@ std::uint64_t SampleGate::commit(const Admission& a, std::uint64_t sequence, std
   s.last_commit_ns = now_ns;
   s.refusing = false;
   active_ = a.slot;
+  active_gone_ = false;
   return missing;
 }
 

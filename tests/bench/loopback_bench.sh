@@ -4,13 +4,17 @@
 #   tests/bench/loopback_bench.sh [BUILD_DIR] [DURATION_S] [JSON_OUT]
 #   (default build, 1500 s = 15 001 cycles; JSON_OUT: also write the figures there)
 # Prints p50/p99 of sample→torque and lockstep cycles per second for both, and the ratios.
-# DDS domains: $DOMAIN_BASE and +1 (default 150 + PID % 40; keep within 150..199).
+# DDS domains: $DOMAIN_BASE and +1 (default 150 + PID % 40; keep within 150..199), with a
+# random discovery tag per run (isolation from any other run on the machine).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${1:-$root/build}
 duration=${2:-1500}
 json_out=${3:-}
-export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml"
+# A discovery tag of this run's own (Cyclone DDS <Discovery><Tag>): no other run on this
+# machine sees its traffic, whatever domain it uses (ACS_DDS_TAG overrides it).
+tag=${ACS_DDS_TAG:-acs-bench-$(id -u)-$$-$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')}
+export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml,<Discovery><Tag>$tag</Tag></Discovery>"
 tmp=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 cd "$root"

@@ -10,7 +10,7 @@
 #   A default directory is configured with its preset when it has no CMakeCache.txt; the two
 #   programs are (re)built in whichever directory is used (a no-op when up to date).
 # Environment: ACS_DOMAIN (default: from the process id, 200..229; the native run uses
-#   ACS_DOMAIN + 1), ACS_CROSS_OUT (default out/cross-loopback), ACS_CROSS_TIMEOUT (seconds
+#   ACS_DOMAIN + 1), ACS_DDS_TAG (discovery tag, default random per run), ACS_CROSS_OUT (default out/cross-loopback), ACS_CROSS_TIMEOUT (seconds
 #   per run before the task is killed, default 900).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd -P)
@@ -25,7 +25,10 @@ tol_deg=1e-6
 run_timeout=${ACS_CROSS_TIMEOUT:-900}
 out=${ACS_CROSS_OUT:-$root/out/cross-loopback}
 domain=${ACS_DOMAIN:-$(( 200 + $$ % 30 ))}
-export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml"
+# A discovery tag of this run's own (Cyclone DDS <Discovery><Tag>): no other run on this
+# machine sees its traffic, whatever domain it uses (sim/loopback.sh does the same).
+tag=${ACS_DDS_TAG:-acs-cross-$(id -u)-$$-$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')}
+export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml,<Discovery><Tag>$tag</Tag></Discovery>"
 
 t_all=$(date +%s.%N)
 elapsed() { awk -v a="$1" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'; }

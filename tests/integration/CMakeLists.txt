@@ -39,3 +39,27 @@ target_compile_definitions(test_fault_injection PRIVATE
   ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   ACS_TASK_EXE="$<TARGET_FILE:acs_task>" ACS_SIM_EXE="$<TARGET_FILE:acs_sim>")
 add_dependencies(test_fault_injection acs_task acs_sim)
+
+# The simulator's guards (issue 12: defects 6, 7, 9, 12): engine bounds, the command line,
+# one controller, no answer, acknowledgement by counter, and two loopback runs on one domain
+# kept apart by their discovery tags (runs sim/loopback.sh without building). Domains 50..54.
+acs_add_gtest(test_sim_guards
+  SOURCES test_sim_guards.cpp ../support/process.cpp
+  LIBS acs::sim_engine nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(test_sim_guards PRIVATE
+  ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  ACS_TASK_EXE="$<TARGET_FILE:acs_task>" ACS_SIM_EXE="$<TARGET_FILE:acs_sim>")
+add_dependencies(test_sim_guards acs_task acs_sim)
+
+# Issue 12 defects 1, 2, 5 and 10 end to end: acs_task ($ACS_TASK_EXE, else this build's),
+# the simulator side (DdsPort) and a hostile second participant (hostile_writer) on domains
+# 190..195.
+add_executable(hostile_writer hostile_writer.cpp)
+target_link_libraries(hostile_writer PRIVATE acs::idl CycloneDDS::ddsc)
+acs_add_gtest(test_hostile_bus
+  SOURCES test_hostile_bus.cpp ../support/process.cpp
+  LIBS acs_test_examples acs::sim_bridge LABELS integration)
+target_compile_definitions(test_hostile_bus PRIVATE
+  ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  ACS_TASK_EXE_DEFAULT="$<TARGET_FILE:acs_task>" HOSTILE_WRITER_EXE="$<TARGET_FILE:hostile_writer>")
+add_dependencies(test_hostile_bus acs_task hostile_writer)

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 using acs::test::ChildProcess;
 
 const std::string kSource = ACS_SOURCE_DIR;
-const std::string kUriValue = "file://" + kSource + "/config/cyclonedds-loopback.xml";
+// The loopback XML with this test process's own discovery tag (isolation: support/process.hpp).
+const std::string kUriValue = acs::test::dds_uri(kSource + "/config/cyclonedds-loopback.xml");
 const bool kUriSet = setenv("CYCLONEDDS_URI", kUriValue.c_str(), 1) == 0;
 
 fs::path fresh_dir(const std::string& name) {

@@ -23,7 +23,8 @@ using acs::test::ChildProcess;
 using json = nlohmann::json;
 
 const std::string kSource = ACS_SOURCE_DIR;
-const std::string kUriValue = "file://" + kSource + "/config/cyclonedds-loopback.xml";
+// The loopback XML with this test process's own discovery tag (isolation: support/process.hpp).
+const std::string kUriValue = acs::test::dds_uri(kSource + "/config/cyclonedds-loopback.xml");
 constexpr double kTorqueLimitNm = 2.0;  // config/acs.toml limits.torque_Nm
 
 fs::path fresh_dir(const std::string& name) {

@@ -32,9 +32,12 @@ using nlohmann::json;
 const std::string kSource = ACS_SOURCE_DIR;
 const std::string kPki = ACS_PKI_DIR;
 const std::string kPorts = "<Discovery><Ports><Base>1400</Base><DomainGain>100</DomainGain></Ports></Discovery>";
-const std::string kPlainUri = "CYCLONEDDS_URI=file://" + kSource + "/config/cyclonedds-loopback.xml," + kPorts;
+// Both with this test process's own discovery tag too (isolation: support/process.hpp).
+const std::string kPlainUri =
+    "CYCLONEDDS_URI=" + acs::test::dds_uri(kSource + "/config/cyclonedds-loopback.xml", kPorts);
 const std::string kSecureUri =
-    "CYCLONEDDS_URI=file://" + kSource + "/config/security/cyclonedds-secure-loopback.xml," + kPorts;
+    "CYCLONEDDS_URI=" +
+    acs::test::dds_uri(kSource + "/config/security/cyclonedds-secure-loopback.xml", kPorts);
 constexpr double kMarker = 0.012345678901;  // the rogue's torque, N m per axis
 
 fs::path fresh_dir(const std::string& name) {
@@ -173,6 +176,8 @@ RogueRun run_with_rogue(const std::string& name, int domain, bool secure, bool r
   r.task_log = read_file((d / "task.log").string());
   if (r.sim_code == 0) {
     r.marker_rows = marker_rows(d / "out" / "telemetry.csv");
+  }
+  if (fs::exists(d / "out" / "summary.json")) {  // also for a run stopped by a second controller
     r.summary = summary(d / "out");
   }
   return r;
@@ -186,14 +191,19 @@ void expect_kept_out(const RogueRun& r) {
   const json& dds = r.summary["dds"];
   EXPECT_EQ(dds["replies"], dds["samples_sent"]);
   EXPECT_EQ(dds["reply_timeouts"], 0);
+  // Nothing but the real controller's TorqueCommands reached the simulator.
+  EXPECT_EQ(dds["controller"]["torque_writers_seen"], 1) << dds.dump();
+  EXPECT_EQ(dds["controller"]["second_controller"], false);
   ASSERT_TRUE(dds.contains("security")) << dds.dump();
   EXPECT_EQ(dds["security"]["torques_refused_sender"], 0);
   EXPECT_EQ(dds["security"]["torque_writers_refused"], 0);
   // No rogue SAFE command taken; a SAFE entry at all is the start-up link loss (the task's
   // never-received timer, 1 s, when a loaded machine makes the secure start-up slower).
   EXPECT_EQ(dds["task"]["commands_accepted"], 0);
-  EXPECT_EQ(dds["task"]["safe_entries"], dds["task"]["link_losses"]);
-  EXPECT_LE(dds["task"]["link_losses"].get<std::uint64_t>(), 1u);
+  const std::uint64_t losses = dds["task"]["link_losses"].get<std::uint64_t>() +
+                               dds["task"]["startup_timeouts"].get<std::uint64_t>();
+  EXPECT_EQ(dds["task"]["safe_entries"].get<std::uint64_t>(), losses);
+  EXPECT_LE(losses, 1u);
 }
 
 // The secure XML alone (no QoS properties) really loads the plugins and the identity: the
@@ -278,16 +288,22 @@ TEST(SecurityLoopback, Example2OperatorCommandSecureEqualsPlain) {
   EXPECT_EQ(s[1]["dds"]["security"]["task_commands_refused_sender"], 0);
 }
 
-// Control: on the plain bus the same rogue does get its torque applied (so the rogue tests
-// below can fail), and an unauthenticated participant reads every sample.
-TEST(SecurityRogue, PlainBusControlRogueTorqueIsApplied) {
+// Control: on the plain bus the same rogue does reach the simulator (so the rogue tests below
+// can fail), and an unauthenticated participant reads every sample. Its TorqueCommands come
+// from a second writer while the real controller answers too: the simulator takes that for a
+// second controller on the domain and stops the run (exit 1) instead of mixing the two (before
+// that guard, 602 of 3000 steps flew the rogue's torque in one run).
+TEST(SecurityRogue, PlainBusControlRogueIsASecondController) {
   const RogueRun r = run_with_rogue("security_rogue_control", 13, false, false, {});
-  ASSERT_EQ(r.sim_code, 0) << r.sim_log;
+  EXPECT_EQ(r.sim_code, 1) << r.sim_log;
+  EXPECT_NE(r.sim_log.find("a second controller answers"), std::string::npos) << r.sim_log;
+  ASSERT_TRUE(r.summary.is_object()) << r.sim_log;
+  EXPECT_EQ(r.summary["dds"]["controller"]["second_controller"], true);
+  EXPECT_GE(r.summary["dds"]["controller"]["torque_writers_seen"].get<int>(), 2);
   EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
   EXPECT_GE(std::atoi(rogue_value(r.rogue_log, "readers_matched_max").c_str()), 1) << r.rogue_log;
-  EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "samples_read").c_str()), 100) << r.rogue_log;
-  EXPECT_GT(r.marker_rows, 0) << "the rogue never got a torque applied on the plain bus";
-  std::printf("plain bus: %d of 9000 steps flew the rogue's torque\n", r.marker_rows);
+  EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "samples_read").c_str()), 0) << r.rogue_log;
+  std::printf("plain bus: the run stopped after %s steps\n", r.summary["steps"].dump().c_str());
 }
 
 // A participant without security on the secure bus: not matched, reads nothing.
@@ -352,11 +368,16 @@ TEST(SecurityRogue, PermittedWriterThatIsNotTheControllerIsRefusedByThePin) {
   // No rogue SAFE command taken; a SAFE entry at all is the start-up link loss (the task's
   // never-received timer, 1 s, when a loaded machine makes the secure start-up slower).
   EXPECT_EQ(dds["task"]["commands_accepted"], 0);
-  EXPECT_EQ(dds["task"]["safe_entries"], dds["task"]["link_losses"]);
-  EXPECT_LE(dds["task"]["link_losses"].get<std::uint64_t>(), 1u);
+  const std::uint64_t losses = dds["task"]["link_losses"].get<std::uint64_t>() +
+                               dds["task"]["startup_timeouts"].get<std::uint64_t>();
+  EXPECT_EQ(dds["task"]["safe_entries"].get<std::uint64_t>(), losses);
+  EXPECT_LE(losses, 1u);
   EXPECT_NE(r.sim_log.find("refused writer"), std::string::npos) << r.sim_log;
   EXPECT_NE(r.task_log.find("refused writer"), std::string::npos) << r.task_log;
-  EXPECT_NE(r.task_log.find("commands refused (writer not the operator)"), std::string::npos);
+  // The task's last line counts the samples its pin refused (refused_by_pin=N, N > 0).
+  const auto pin_at = r.task_log.find("refused_by_pin=");
+  ASSERT_NE(pin_at, std::string::npos) << r.task_log;
+  EXPECT_GT(std::atoll(r.task_log.c_str() + pin_at + 15), 0) << r.task_log;
   std::printf("impostor: %llu torque commands refused by the simulator's pin, %llu mode "
               "commands by the task's\n",
               static_cast<unsigned long long>(dds["security"]["torques_refused_sender"].get<std::uint64_t>()),

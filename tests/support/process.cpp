@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <random>
 #include <fstream>
 #include <sstream>
 
@@ -100,6 +102,33 @@ bool ChildProcess::running() {
     return false;
   }
   return true;
+}
+
+const std::string& run_tag() {
+  static const std::string tag = [] {
+    std::random_device rd;
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    char b[80];
+    std::snprintf(b, sizeof b, "acs-test-%ld-%lx-%08x%08x", static_cast<long>(::getpid()),
+                  static_cast<unsigned long>(now.tv_sec) ^ static_cast<unsigned long>(now.tv_nsec),
+                  rd(), rd());
+    return std::string(b);
+  }();
+  return tag;
+}
+
+std::string dds_uri_with_tag(const std::string& xml_path, const std::string& tag,
+                             const std::string& extra) {
+  std::string uri = "file://" + xml_path + ",<Discovery><Tag>" + tag + "</Tag></Discovery>";
+  if (!extra.empty()) {
+    uri += "," + extra;
+  }
+  return uri;
+}
+
+std::string dds_uri(const std::string& xml_path, const std::string& extra) {
+  return dds_uri_with_tag(xml_path, run_tag(), extra);
 }
 
 std::string read_file(const std::string& path) {

@@ -313,4 +313,53 @@ TEST(CoreQuaternion, AngleBetweenAccurateNearZeroAndPi) {
   }
 }
 
+// angle_side() (the antipodal-cone test without atan2): wherever it answers, it agrees with
+// angle_between() against the threshold; it leaves unanswered only angles near the threshold
+// (within 1e-4 rad for thresholds of 170° and more, the antipodal cone's); a non-finite
+// input or threshold gives 0.
+TEST(CoreQuaternion, AngleSideAgreesWithAngleBetween) {
+  Rng rng(0x5eed000a);
+  int answered = 0, total = 0;
+  for (int n = 0; n < 200; ++n) {
+    const Vec3 a = rng.unit3();
+    Vec3 m = rng.unit3();
+    m = (m - a * a.dot(m)).normalized();
+    for (const double thr : {0.5 * kPi, 0.5 * kPi + 1e-3, 2.0 * kPi / 3.0, kPi - 0.1745329251994330,
+                             kPi - 0.0872664625997165, kPi - 1e-6, kPi - 1e-11}) {
+      // Angles all over [0, π], and right beside the threshold (down to 1e-13 rad from it).
+      for (const double ang : {0.0, 0.3, 1.0, 0.5 * kPi, 2.0, 3.0, kPi, thr - 1e-3, thr + 1e-3,
+                               thr - 1e-9, thr + 1e-9, thr - 1e-13, thr + 1e-13}) {
+        if (!(ang >= 0.0 && ang <= kPi)) {
+          continue;
+        }
+        const Vec3 b = std::cos(ang) * a + std::sin(ang) * m;
+        const int side = acs::angle_side(a, b, thr);
+        const double exact = acs::angle_between(a, b);
+        ++total;
+        if (side != 0) {
+          ++answered;
+          EXPECT_EQ(side > 0, exact > thr) << "angle " << ang << " threshold " << thr;
+          EXPECT_EQ(side < 0, exact < thr) << "angle " << ang << " threshold " << thr;
+        } else {
+          // Unanswered only near the threshold: within 1e-4 rad of one of 170° or more (the
+          // bounds' gap (π − threshold)⁵/5), within 0.3 rad of a smaller one (the looser
+          // bounds around 135°).
+          EXPECT_LT(std::fabs(exact - thr), thr >= kPi - 0.1745329251994331 ? 1e-4 : 0.3)
+              << "angle " << ang << " threshold " << thr;
+        }
+      }
+    }
+  }
+  EXPECT_GT(answered, total * 7 / 10);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Vec3 x = Vec3::UnitX();
+  EXPECT_EQ(acs::angle_side(Vec3(nan, 0, 0), x, 3.0), 0);
+  EXPECT_EQ(acs::angle_side(Vec3(HUGE_VAL, 0, 0), -x, 3.0), 0);
+  EXPECT_EQ(acs::angle_side(x, -x, nan), 0);
+  EXPECT_EQ(acs::angle_side(x, -x, 3.0), 1);
+  EXPECT_EQ(acs::angle_side(x, x, 3.0), -1);
+  std::printf("  angle_side answered %d of %d (the rest near the threshold)\n",
+              answered, total);
+}
+
 }  // namespace

@@ -179,6 +179,130 @@ TEST(CoreReorientation, CubicSegmentFitHitsRandomBoundaryStates) {
   }
 }
 
+// ---- min_norm: the exact minimum against brute force ---------------------------------------
+// ‖x‖ of one segment on a grid of n + 1 times; every local minimum of the samples, and a
+// given hint, refined by golden-section search within a grid step on each side (and the
+// hint within hint_halfwidth). The lowest value seen anywhere.
+struct DenseMin {
+  double fine = std::numeric_limits<double>::infinity();  // the lowest value found
+  double lowest_sample = std::numeric_limits<double>::infinity();
+};
+DenseMin dense_min(const CubicSegment& c, int n, double hint_s, double hint_halfwidth) {
+  const double T = c.duration_s;
+  auto f = [&](double s) {
+    Vec3 x, xd, tau;
+    c.evaluate(c.t0_s + s, x, xd, tau);
+    return x.norm();
+  };
+  DenseMin r;
+  auto golden = [&](double lo, double hi) {
+    lo = std::max(lo, 0.0);
+    hi = std::min(hi, T);
+    constexpr double kInvPhi = 0.6180339887498949;
+    double a = hi - kInvPhi * (hi - lo), b = lo + kInvPhi * (hi - lo);
+    double fa = f(a), fb = f(b);
+    for (int it = 0; it < 120; ++it) {
+      if (fa < fb) {
+        hi = b; b = a; fb = fa; a = hi - kInvPhi * (hi - lo); fa = f(a);
+      } else {
+        lo = a; a = b; fa = fb; b = lo + kInvPhi * (hi - lo); fb = f(b);
+      }
+    }
+    r.fine = std::min({r.fine, fa, fb});
+  };
+  const double h = T / n;
+  std::vector<double> v(static_cast<std::size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k) {
+    v[static_cast<std::size_t>(k)] = f(h * k);
+    r.lowest_sample = std::min(r.lowest_sample, v[static_cast<std::size_t>(k)]);
+  }
+  r.fine = r.lowest_sample;
+  for (int k = 1; k < n; ++k) {
+    const double m = v[static_cast<std::size_t>(k)];
+    if (m <= v[static_cast<std::size_t>(k - 1)] && m <= v[static_cast<std::size_t>(k + 1)]) {
+      golden(h * (k - 1), h * (k + 1));
+    }
+  }
+  if (hint_halfwidth > 0.0) {
+    golden(hint_s - hint_halfwidth, hint_s + hint_halfwidth);
+  }
+  return r;
+}
+
+// Random segments, a third of them general, two thirds built around a dip of known place and
+// depth (down to 1e-7, mostly far narrower than the grid, a sixth through the origin): the
+// minimum min_norm reports is attained (‖x‖ there equals it) and is no higher than any of
+// the 20 001 samples, nor than any refined local minimum, within rounding; it equals the
+// fine search within rounding.
+TEST(CoreReorientation, MinNormIsExactAgainstDenseSearch) {
+  std::mt19937_64 g(0x5eed4003);
+  std::uniform_real_distribution<double> U(0, 1);
+  auto unit = [&] {
+    Vec3 v;
+    do {
+      v = Vec3(2 * U(g) - 1, 2 * U(g) - 1, 2 * U(g) - 1);
+    } while (v.norm() < 0.1 || v.norm() > 1.0);
+    return Vec3(v.normalized());
+  };
+  constexpr int kCases = 1500, kGrid = 20000;
+  int narrow = 0;
+  double worst_excess = 0.0;  // max (reported − fine search) / scale
+  for (int n = 0; n < kCases; ++n) {
+    const double t0 = 100.0 * (2 * U(g) - 1);
+    const double T = std::pow(10.0, 5.0 * U(g));  // 1 s … 1e5 s
+    Vec3 x0, v0, x1, v1;
+    double hint = 0.0, hint_w = 0.0;
+    if (n % 3 == 0) {
+      x0 = 2.0 * unit();
+      x1 = 2.0 * unit();
+      v0 = unit() * (3.0 * U(g) / T);
+      v1 = unit() * (3.0 * U(g) / T);
+    } else {
+      // x(s) = m + v τ + w τ² + z τ³ with τ = s − s*, v ⊥ m: ‖x‖ dips to about ‖m‖ at s*.
+      const double s_star = T * (0.01 + 0.98 * U(g));
+      const Vec3 m = n % 6 == 1 ? Vec3::Zero() : Vec3(unit() * std::pow(10.0, -7.0 + 6.0 * U(g)));
+      Vec3 dir = unit();
+      if (m.norm() > 0) {
+        dir = (dir - dir.dot(m.normalized()) * m.normalized()).normalized();
+      }
+      const Vec3 v = dir * (std::pow(10.0, 2.0 * U(g)) / T);
+      const Vec3 w = unit() * (U(g) / (T * T));
+      const Vec3 z = unit() * (U(g) / (T * T * T));
+      auto x_at = [&](double s) { const double u = s - s_star; return Vec3(m + v * u + w * (u * u) + z * (u * u * u)); };
+      auto xd_at = [&](double s) { const double u = s - s_star; return Vec3(v + w * (2 * u) + z * (3 * u * u)); };
+      x0 = x_at(0.0);
+      v0 = xd_at(0.0);
+      x1 = x_at(T);
+      v1 = xd_at(T);
+      hint = s_star;
+      hint_w = std::max(4.0 * m.norm() / v.norm(), 1e-3 * T);
+      if (4.0 * m.norm() / v.norm() < T / kGrid) {
+        ++narrow;
+      }
+    }
+    const CubicSegment c = CubicSegment::fit(t0, T, x0, v0, x1, v1);
+    const double scale = c.x0.norm() + c.x0_dot.norm() * T + c.c2.norm() * T * T / 2 +
+                         c.c1.norm() * T * T * T / 6;
+    const double tol = 1e-14 * scale;
+    double dmin = 0.0, tmin = 0.0;
+    c.min_norm(dmin, tmin);
+    ASSERT_TRUE(std::isfinite(dmin)) << "case " << n;
+    ASSERT_GE(tmin, t0);
+    ASSERT_LE(tmin, t0 + T);
+    Vec3 x, xd, tau;
+    c.evaluate(tmin, x, xd, tau);
+    EXPECT_NEAR(x.norm(), dmin, tol) << "case " << n << ": attained where reported";
+    const DenseMin b = dense_min(c, kGrid, hint, hint_w);
+    EXPECT_LE(dmin, b.lowest_sample + tol) << "case " << n;
+    EXPECT_LE(dmin, b.fine + tol) << "case " << n << ": a refined local minimum is lower";
+    EXPECT_NEAR(dmin, b.fine, 1e-12 * scale) << "case " << n;
+    worst_excess = std::max(worst_excess, (dmin - b.fine) / scale);
+  }
+  std::printf("  %d segments (%d with a dip narrower than the %d-sample grid): worst "
+              "(min_norm - fine search) / scale %.2e\n",
+              kCases, narrow, kGrid, worst_excess);
+}
+
 // ---- Rejections ----------------------------------------------------------------------------
 TEST(CoreReorientation, BuildRejectsBadBoundaryConditions) {
   const double nan = std::numeric_limits<double>::quiet_NaN();

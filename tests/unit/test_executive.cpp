@@ -378,6 +378,30 @@ TEST(Executive, ASensorRestartReplansAReorientWhoseT1IsAhead) {
   EXPECT_NEAR(r.exec->controller().plan().t0_s(), 10.1, 1e-9);
 }
 
+// A new run's operator commands a REORIENT timed on the new run's clock before its first
+// sample: with the old sensor writer gone, it is judged without the old stream's time.
+TEST(Executive, ACommandAfterTheSensorWriterLeftIsJudgedWithoutItsClock) {
+  Rig r;
+  r.t_ns = 900'000'000'000;  // the first run ended at 900 s
+  for (int i = 0; i < 5; ++i) r.good_step();
+  r.bus->disconnect_writer(kSensor);
+  ModeCommandMsg m;
+  m.kind = kCommandReorient;
+  m.counter = 1;
+  m.t1_s = 300.0;  // in the past on the old clock, ahead on the new one
+  m.q_B_t1 = Vec3(1.0, 1.0, 0.0).normalized();
+  r.bus->push_command(m, 99, r.clock.t);
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.bus->latest_health().last_command_status, 0);
+  r.seq = 0;
+  r.t_ns = 0;
+  r.good_step(kOther);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kReorient);
+  EXPECT_TRUE(r.exec->controller().plan().valid());
+  EXPECT_NEAR(r.exec->controller().plan().t0_s(), 0.1, 1e-9);
+  EXPECT_EQ(r.health().sample_writer_switches, 1u);
+}
+
 TEST(Executive, SequenceOneAloneIsNoRestartButTheExplicitFlagIs) {
   Rig r;
   for (int i = 0; i < 5; ++i) r.good_step();

@@ -8,8 +8,11 @@
 //    And with a huge t1 − t0 (validate() bounds max_duration_s by finiteness only) or huge
 //    rates x(t) overflows to NaN inside the manoeuvre while build() returned kOk: it now
 //    refuses with kOutOfRange. And a dip of ‖x‖ narrower than the coarse samples (long
-//    manoeuvres, large rates) went unseen: min_norm now also searches every stretch between
-//    samples that a bound on ‖ẋ‖ cannot keep above the limit.
+//    manoeuvres, large rates) went unseen: min_norm then also searched every stretch between
+//    samples that a bound on ‖ẋ‖ could not keep above the limit; it now samples nothing and
+//    finds the minimum exactly (the critical points of the degree-6 polynomial ‖x‖²). The
+//    exact minimum then met x(t) whose terms are so large (t1 − t0 = 8.7e83 s) that its
+//    rounding reaches zero: such a plan is refused (kOutOfRange).
 // 2. fuzz_scenario_loader / fuzz_task_config: toml++ 3.3.0 reaches __builtin_unreachable
 //    (undefined behaviour) for most non-ASCII code points outside strings and comments
 //    (`rate_hz = 10°`) and after a line-ending backslash; both loaders refuse such text
@@ -24,7 +27,7 @@
 #include <string>
 
 #include "acs/reorientation.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 #include "task/toml_guard.hpp"
 #if ACS_FUZZ_REGRESSION_SCENARIO
 #include "acs_sim/scenario.hpp"
@@ -105,6 +108,7 @@ TEST(FuzzRegression, NarrowDipBetweenCoarseSamplesIsFound) {
   // Antipodal ends with small rates over a very long manoeuvre: x(t) makes a loop far from
   // the unit sphere and comes back past the origin in a dip narrower than the 128 coarse
   // samples; min_norm missed it and build() accepted a plan whose ‖x‖ goes below delta_min.
+  // Now exact: no sample of the plan is below the reported minimum, which is attained.
   PlannerLimits lim;
   lim.max_duration_s = 8.2454865166262633e+136;
   BoundaryConditions bc;
@@ -130,6 +134,41 @@ TEST(FuzzRegression, NarrowDipBetweenCoarseSamplesIsFound) {
   }
   EXPECT_GE(lowest, lim.delta_min * (1.0 - 1e-9));
   EXPECT_GE(lowest, plan.delta_min() * (1.0 - 1e-6));  // the reported minimum is the true one
+  EXPECT_LE(plan.delta_min(), lowest * (1.0 + 1e-12));
+  PlanPoint at_min;
+  ASSERT_EQ(plan.evaluate(plan.t_delta_min_s(), at_min), Status::kOk);
+  EXPECT_NEAR(at_min.delta, plan.delta_min(), 1e-6 * plan.delta_min());
+  std::printf("  narrow dip: %s, delta_min %.9g at t = %.6g s, lowest of %d samples %.9g\n",
+              acs::to_string(st), plan.delta_min(), plan.t_delta_min_s(), kN, lowest);
+}
+
+TEST(FuzzRegression, PlanWhoseRoundingReachesTheLimitIsRefused) {
+  // Found by fuzz_planner against the exact minimum: t1 − t0 = 8.7e83 s with rates of
+  // 4e-3 /s makes terms of x(t) of 1e81 that cancel to ‖x‖ ~ 1 in exact arithmetic; the
+  // exact minimum was 1 (at the ends), but x as evaluate() computes it is rounding noise that
+  // reached zero in mid-manoeuvre (evaluate() failed on an accepted plan). A plan whose
+  // rounding bound reaches delta_min is now refused as out of range.
+  PlannerLimits lim;
+  lim.max_duration_s = 1.4287969729405449e+262;
+  lim.allow_via_point = false;
+  BoundaryConditions bc;
+  bc.t0_s = -8.6774608384579897e+83;
+  bc.t1_s = 4666.6165334686284;
+  bc.q_B_t0 = Vec3(0.30229545838621519, 0.67258069036353496, 0.67546478130926924);
+  bc.q_B_t1 = bc.q_B_t0;
+  bc.q_B_dot_t0 = Vec3(0.0038517234277532265, -0.00084540657249157936, -0.00088199174774229673);
+  bc.q_B_dot_t1 = bc.q_B_dot_t0;
+  ReorientationPlan plan;
+  EXPECT_EQ(plan.build(bc, lim), Status::kOutOfRange);
+  EXPECT_FALSE(plan.valid());
+  lim.allow_via_point = true;
+  EXPECT_EQ(plan.build(bc, lim), Status::kOutOfRange);
+  // A long but sane manoeuvre is unaffected: its rounding bound is tiny against delta_min.
+  bc.t0_s = 0.0;
+  bc.t1_s = 86400.0;
+  bc.q_B_dot_t0 = bc.q_B_dot_t1 = Vec3::Zero();
+  bc.q_B_t1 = Vec3(0.0, 0.0, 1.0);
+  EXPECT_EQ(plan.build(bc, PlannerLimits{}), Status::kOk);
 }
 
 TEST(FuzzRegression, NanDeltaMinStillRefusesEveryPlan) {

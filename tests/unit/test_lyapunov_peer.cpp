@@ -11,7 +11,7 @@
 #include "acs_sim/scenario.hpp"
 #include "acs_sim/simulation.hpp"
 #include "../support/examples.hpp"
-#include "task/config.hpp"
+#include "acs/task/config.hpp"
 
 namespace {
 

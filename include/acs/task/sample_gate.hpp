@@ -80,6 +80,10 @@ class SampleGate {
                        std::int64_t now_ns, bool* jump = nullptr) noexcept;
 
   bool has_active() const noexcept { return active_ >= 0; }
+  // The bus says the active writer has gone: the next writer with a valid sample takes over
+  // without waiting for the window (also done by admit() when another writer competes).
+  void mark_active_gone() noexcept { active_gone_ = active_ >= 0; }
+  bool active_gone() const noexcept { return active_gone_; }
   WriterId active_writer() const noexcept;
   std::uint64_t writers_seen() const noexcept { return writers_seen_; }
 
@@ -101,6 +105,7 @@ class SampleGate {
 
   Stream streams_[kMaxWriters] = {};
   int active_ = -1;
+  bool active_gone_ = false;
   std::int64_t window_ns_ = 1'000'000'000;
   std::uint64_t writers_seen_ = 0;
 };
@@ -139,7 +144,7 @@ Admission SampleGate::admit(WriterId writer, std::uint64_t sequence, std::int64_
   s.last_heard_ns = now_ns;
   if (active_ >= 0 && slot != active_) {
     const Stream& act = streams_[active_];
-    const bool silent = now_ns - act.last_commit_ns > window_ns_;
+    const bool silent = active_gone_ || now_ns - act.last_commit_ns > window_ns_;
     if (!silent && active_alive(act.writer)) {
       a.verdict = SampleVerdict::kOtherWriter;
       return a;

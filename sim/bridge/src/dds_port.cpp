@@ -7,10 +7,14 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
-#include <cmath>
+#include "acs/status.hpp"
 
 namespace acs::sim {
 
@@ -27,6 +31,32 @@ void sleep_until(std::int64_t t_ns) {
   ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000LL);
   ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000LL);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+std::int64_t wall_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
+}
+
+std::int64_t to_ns(double s) {
+  return s >= 9.2e9 ? INT64_MAX : static_cast<std::int64_t>(s * 1e9);
+}
+
+std::string hex(std::uint64_t v) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%016" PRIx64, v);
+  return b;
+}
+
+const char* kind_name(std::uint8_t k) {
+  switch (k) {
+    case acs_msg_MODE_STANDBY: return "STANDBY";
+    case acs_msg_MODE_STABILIZE: return "STABILIZE";
+    case acs_msg_MODE_REORIENT: return "REORIENT";
+    case acs_msg_MODE_SAFE: return "SAFE";
+    default: return "kind";
   }
 }
 
@@ -55,6 +85,15 @@ acs_msg_SensorSample to_msg(const SensorSample& s) {
             (s.q_B_valid ? acs_msg_SENSOR_Q_B_VALID : 0u) |
             (s.nav_valid ? acs_msg_SENSOR_NAV_VALID : 0u);
   return m;
+}
+
+acs::task::TaskHealth task_health(const acs_msg_ControllerHealth& h) {
+  acs::task::TaskHealth t{};
+#define ACS_SIM_HEALTH_FIELD(name, type, doc) t.name = static_cast<type>(h.name);
+  ACS_TASK_HEALTH_COUNTERS(ACS_SIM_HEALTH_FIELD)
+#undef ACS_SIM_HEALTH_FIELD
+  t.link_ok = h.link_ok;
+  return t;
 }
 
 void from_msg(const acs_msg_TorqueCommand& m, TorqueReply& r) {
@@ -264,21 +303,114 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   }
   realtime_start_ns_ = 0;
   realtime_step_ = 0;
+  command_counter_ = 0;  // the task keeps replay protection per writer: a new writer starts at 1
+  controller_heard_ns_ = 0;
+  health_writer_ = 0;
+  health_heard_ns_ = 0;
+  torque_writers_.clear();
+  unanswered_ns_ = 0;
+  last_answer_ns_ = 0;
   return true;
 }
 
-void DdsPort::take_torques_counted(int& n) {
-  n = io_.take_torques(torques_, acs::task::DdsIo::kMaxTake);
+// The accepted controller's writer: the first one heard. Another writer is a restarted
+// controller if the accepted one has been silent for controller_handover_s or is no longer
+// matched; otherwise it is a second controller and the run cannot go on (its torques would
+// be mixed with the real one's).
+bool DdsPort::accept_torque_writer(std::uint64_t writer, std::int64_t now_ns) {
+  if (std::find(torque_writers_.begin(), torque_writers_.end(), writer) == torque_writers_.end()) {
+    torque_writers_.push_back(writer);
+    stats_.torque_writers_seen = static_cast<std::uint32_t>(torque_writers_.size());
+  }
+  if (stats_.controller_writer == 0 || writer == stats_.controller_writer) {
+    stats_.controller_writer = writer;
+    controller_heard_ns_ = now_ns;
+    return true;
+  }
+  ++stats_.torques_other_writer;
+  const bool silent = now_ns - controller_heard_ns_ > to_ns(cfg_.controller_handover_s);
+  if (silent || !io_.writer_matched(acs::task::DdsIo::WriterKind::kTorque, stats_.controller_writer)) {
+    std::fprintf(stderr, "acs_sim: the controller's TorqueCommand writer changed (%s -> %s, the old "
+                         "one silent for %.2f s): a restarted acs_task, accepted\n",
+                 hex(stats_.controller_writer).c_str(), hex(writer).c_str(),
+                 static_cast<double>(now_ns - controller_heard_ns_) * 1e-9);
+    ++stats_.controller_switches;
+    stats_.controller_writer = writer;
+    controller_heard_ns_ = now_ns;
+    health_writer_ = 0;  // its health writer is new too
+    return true;
+  }
+  stats_.second_controller = true;
+  throw DdsRunError(
+      "a second controller answers on DDS domain " + std::to_string(cfg_.domain_id) +
+      ": TorqueCommands from writer " + hex(writer) + " while the accepted controller (writer " +
+      hex(stats_.controller_writer) + ") is answering too; " +
+      std::to_string(stats_.torque_writers_seen) +
+      " TorqueCommand writers seen. Another acs_task (or another TorqueCommand publisher) runs "
+      "on this domain with the same discovery tag: stop it, or give each run its own domain or "
+      "CYCLONEDDS_URI <Discovery><Tag> (sim/loopback.sh does)");
+}
+
+bool DdsPort::accept_health_writer(std::uint64_t writer, std::int64_t now_ns) {
+  if (health_writer_ == 0 || writer == health_writer_) {
+    health_writer_ = writer;
+    health_heard_ns_ = now_ns;
+    return true;
+  }
+  const bool silent = now_ns - health_heard_ns_ > to_ns(cfg_.controller_handover_s);
+  if (silent && !io_.writer_matched(acs::task::DdsIo::WriterKind::kHealth, health_writer_)) {
+    health_writer_ = writer;
+    health_heard_ns_ = now_ns;
+    return true;
+  }
+  ++stats_.health_other_writer;
+  return false;
+}
+
+void DdsPort::take_controller_torques(int& n) {
+  const int got = io_.take_torques(torques_, acs::task::DdsIo::kMaxTake, torque_info_);
   stats_.torques_refused = io_.refused_samples();
   stats_.torque_writers_refused = io_.refused_writers();
+  n = 0;
+  const std::int64_t now = mono_ns();
+  for (int i = 0; i < got; ++i) {
+    if (accept_torque_writer(torque_info_[i].writer, now)) {
+      torques_[n++] = torques_[i];
+    }
+  }
 }
 
 void DdsPort::take_health() {
-  const int n = io_.take_health(healths_, acs::task::DdsIo::kMaxTake);
-  if (n > 0) {
-    stats_.last_health = healths_[n - 1];
-    stats_.have_health = true;
+  const int n = io_.take_health(healths_, acs::task::DdsIo::kMaxTake, health_info_);
+  const std::int64_t now = mono_ns();
+  for (int i = 0; i < n; ++i) {
+    if (accept_health_writer(health_info_[i].writer, now)) {
+      stats_.last_health = healths_[i];
+      stats_.have_health = true;
+    }
   }
+}
+
+void DdsPort::answered(std::int64_t now_ns) {
+  unanswered_ns_ = 0;
+  last_answer_ns_ = now_ns;
+}
+
+void DdsPort::no_answer_for(std::int64_t waited_ns, const char* what) {
+  unanswered_ns_ += waited_ns;
+  if (unanswered_ns_ <= to_ns(cfg_.no_answer_timeout_s)) {
+    return;
+  }
+  stats_.no_answer = true;
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "no answer from acs_task on DDS domain %u for %.1f s of waiting (%s; %llu reply "
+                "timeouts, %llu answers so far; --no-answer-timeout-s %.6g): the task has "
+                "stopped, hangs or left the domain",
+                cfg_.domain_id, static_cast<double>(unanswered_ns_) * 1e-9, what,
+                static_cast<unsigned long long>(stats_.reply_timeouts),
+                static_cast<unsigned long long>(stats_.replies), cfg_.no_answer_timeout_s);
+  throw DdsRunError(msg);
 }
 
 void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
@@ -288,6 +420,7 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     // Realtime: pace this step on the wall clock, publish, apply the newest torque.
     if (realtime_start_ns_ == 0) {
       realtime_start_ns_ = mono_ns();
+      last_answer_ns_ = realtime_start_ns_;
     }
     const double wall_step_s = cfg_.control_period_s / cfg_.time_scale;
     sleep_until(realtime_start_ns_ +
@@ -297,10 +430,15 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     ++stats_.samples_sent;
     take_health();
     int n = 0;
-    take_torques_counted(n);
+    take_controller_torques(n);
+    const std::int64_t now = mono_ns();
     if (n > 0) {
       from_msg(torques_[n - 1], reply);
       stats_.replies += static_cast<std::uint64_t>(n);
+      answered(now);
+    } else if (now - last_answer_ns_ > to_ns(cfg_.no_answer_timeout_s)) {
+      unanswered_ns_ = 0;
+      no_answer_for(now - last_answer_ns_, "no TorqueCommand in real time");
     }
     return;
   }
@@ -310,7 +448,7 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
   const std::int64_t deadline = t_sent + static_cast<std::int64_t>(cfg_.reply_timeout_s * 1e9);
   while (true) {
     int n = 0;
-    take_torques_counted(n);
+    take_controller_torques(n);
     for (int i = 0; i < n; ++i) {
       if (torques_[i].sample_sequence == sample.sequence) {
         from_msg(torques_[i], reply);
@@ -319,14 +457,18 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
       }
     }
     if (reply.received) {
+      const std::int64_t now = mono_ns();
       ++stats_.replies;
-      stats_.round_trip_s.push_back(static_cast<double>(mono_ns() - t_sent) * 1e-9);
+      stats_.round_trip_s.push_back(static_cast<double>(now - t_sent) * 1e-9);
+      answered(now);
       break;
     }
     const std::int64_t left = deadline - mono_ns();
     if (left <= 0) {
       ++stats_.reply_timeouts;
-      break;
+      take_health();
+      no_answer_for(mono_ns() - t_sent, "lockstep reply timeouts in a row");
+      return;
     }
     io_.wait_for_data(left);
   }
@@ -339,16 +481,34 @@ bool DdsPort::send_unanswered(const SensorSample& sample) {
   return ok;
 }
 
-bool DdsPort::wait_for_ack(std::uint64_t counter, double timeout_s, bool& accepted) {
-  const std::uint64_t accepted_before = stats_.have_health ? stats_.last_health.commands_accepted : 0;
-  const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+// The acknowledgement of `counter`: a health sample of the accepted controller that reports
+// it as the last command handled and was published after the command was written (its source
+// timestamp, same wall clock), or that counts more handled commands than the last health seen
+// before the command (a remote task's clock may differ). An older health sample (the previous
+// run's last command had counter 1 too) is not an acknowledgement.
+bool DdsPort::wait_for_ack(std::uint64_t counter, std::int64_t written_wall_ns, double timeout_s,
+                           std::uint8_t& status) {
+  auto handled = [](const acs_msg_ControllerHealth& h) {
+    return h.commands_accepted + h.commands_rejected + h.commands_replayed;
+  };
+  const bool have_baseline = stats_.have_health;
+  const std::uint64_t baseline = have_baseline ? handled(stats_.last_health) : 0;
+  const std::int64_t t0 = mono_ns();
+  const std::int64_t deadline = t0 + to_ns(timeout_s);
   while (mono_ns() < deadline) {
-    const int n = io_.take_health(healths_, acs::task::DdsIo::kMaxTake);
+    const int n = io_.take_health(healths_, acs::task::DdsIo::kMaxTake, health_info_);
+    const std::int64_t now = mono_ns();
     for (int i = 0; i < n; ++i) {
-      stats_.last_health = healths_[i];
+      if (!accept_health_writer(health_info_[i].writer, now)) {
+        continue;
+      }
+      const acs_msg_ControllerHealth& h = healths_[i];
+      stats_.last_health = h;
       stats_.have_health = true;
-      if (healths_[i].last_command_counter >= counter) {
-        accepted = healths_[i].commands_accepted > accepted_before;
+      const bool fresh = health_info_[i].source_time_ns >= written_wall_ns ||
+                         (have_baseline && handled(h) > baseline);
+      if (h.last_command_counter == counter && fresh) {
+        status = h.last_command_status;
         return true;
       }
     }
@@ -374,7 +534,9 @@ bool DdsPort::command(const TimedCommand& cmd) {
 
 bool DdsPort::command_raw(acs_msg_ModeCommand m) {
   m.counter = ++command_counter_;
-  take_health();  // the baseline for "accepted"
+  take_health();  // the baseline for the acknowledgement
+  const std::int64_t t_written = wall_ns();
+  const std::int64_t t0 = mono_ns();
   if (cfg_.secure) {
     // To the operator participant's process; the task's health acknowledges it as before.
     (void)!::write(operator_cmd_fd_, &m, sizeof m);
@@ -382,12 +544,31 @@ bool DdsPort::command_raw(acs_msg_ModeCommand m) {
     io_.write_mode_command(m);
   }
   ++stats_.commands_sent;
-  bool accepted = false;
-  if (!wait_for_ack(m.counter, cfg_.reply_timeout_s, accepted)) {
+  CommandRecord rec;
+  rec.counter = m.counter;
+  rec.kind = m.kind;
+  std::uint8_t status = 0;
+  rec.acknowledged = wait_for_ack(m.counter, t_written, cfg_.reply_timeout_s, status);
+  rec.status = status;
+  stats_.commands.push_back(rec);
+  if (!rec.acknowledged) {
     ++stats_.commands_unacknowledged;
+    std::fprintf(stderr, "acs_sim: ModeCommand %llu (%s) not acknowledged by acs_task within %.3g s "
+                         "(counted as refused)\n",
+                 static_cast<unsigned long long>(m.counter), kind_name(m.kind), cfg_.reply_timeout_s);
+    no_answer_for(mono_ns() - t0, "ModeCommand not acknowledged");
     return false;
   }
-  return accepted;
+  answered(mono_ns());
+  if (status != 0) {
+    ++stats_.commands_refused;
+    std::fprintf(stderr, "acs_sim: acs_task refused ModeCommand %llu (%s): %s\n",
+                 static_cast<unsigned long long>(m.counter), kind_name(m.kind),
+                 acs::to_string(static_cast<acs::Status>(status)));
+    return false;
+  }
+  ++stats_.commands_accepted;
+  return true;
 }
 
 void DdsPort::drain_health(double wait_s) {

@@ -6,11 +6,13 @@ namespace acs::sim {
 
 bool Actuator::configure(const ActuatorConfig& c, std::string* error) {
   const bool ok = c.torque_limit_Nm.allFinite() && c.torque_limit_Nm.minCoeff() > 0.0 &&
+                  c.torque_limit_Nm.maxCoeff() <= kMaxTorqueLimitNm &&
                   std::isfinite(c.lag_time_constant_s) && c.lag_time_constant_s >= 0.0 &&
                   std::isfinite(c.command_timeout_s) && c.command_timeout_s > 0.0;
   if (!ok) {
     if (error != nullptr) {
-      *error = "actuator: torque_limit_Nm > 0, lag_time_constant_s >= 0, command_timeout_s > 0";
+      *error = "actuator: torque_limit_Nm in (0, 1e4] N m, lag_time_constant_s >= 0, "
+               "command_timeout_s > 0";
     }
     return false;
   }

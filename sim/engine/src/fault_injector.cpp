@@ -83,8 +83,9 @@ bool FaultInjectingPort::configure(const FaultConfig& cfg, ControllerPort& inner
   drop_burst_left_ = 0;
   corrupt_burst_left_ = 0;
   outage_done_ = false;
-  have_max_ = false;
-  max_delivered_ = 0;
+  have_used_ = false;
+  last_used_ = 0;
+  highest_seen_ = 0;
   return true;
 }
 
@@ -116,18 +117,26 @@ void FaultInjectingPort::corrupt(SensorSample& s) {
 void FaultInjectingPort::deliver(const SensorSample& s, bool corrupted) {
   ++counts_.samples_written;
   ++counts_.expect_received;
-  if (!have_max_ || s.sequence > max_delivered_) {
-    if (have_max_) {
-      counts_.expect_missing += s.sequence - max_delivered_ - 1;
-    }
-    have_max_ = true;
-    max_delivered_ = s.sequence;
-    if (corrupted) {
-      ++counts_.expect_rejected;
-    }
-  } else {
-    ++counts_.expect_out_of_order;
+  if (have_used_ && s.sequence <= last_used_) {
+    ++counts_.expect_out_of_order;  // a repeat or older than the last one used
+    return;
   }
+  if (corrupted) {
+    ++counts_.expect_rejected;  // reaches the controller, is refused, moves nothing
+    if (have_used_ && s.sequence > highest_seen_) {
+      highest_seen_ = s.sequence;
+    }
+    return;
+  }
+  if (have_used_) {
+    const std::uint64_t last = highest_seen_ > last_used_ ? highest_seen_ : last_used_;
+    if (s.sequence > last) {
+      counts_.expect_missing += s.sequence - last - 1;
+    }
+  }
+  have_used_ = true;
+  last_used_ = s.sequence;
+  highest_seen_ = s.sequence;
 }
 
 bool FaultInjectingPort::send_unanswered(const SensorSample& sample) {

@@ -94,6 +94,9 @@ bool SensorSuite::configure(const SensorConfig& c, std::uint64_t seed, double co
 
 const TruthSnapshot& SensorSuite::delayed(double latency_s) const {
   const double wanted = history_.back().t_s - latency_s + 1e-9;
+  if (history_.front().t_s > wanted) {
+    return history_.front();  // latency longer than the run so far (no scan of the history)
+  }
   for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
     if (it->t_s <= wanted) {
       return *it;
@@ -106,10 +109,15 @@ const TruthSnapshot& SensorSuite::delayed(double latency_s) const {
 // at the first control step with t >= anchor + n / rate_hz. n is recomputed from the time, not
 // accumulated by adding periods: that sum's rounding drifts past the tolerance within hours
 // (e.g. 5 Hz at 10 Hz control slipped one step after 2.75 h) and put updates off the grid.
+// A sensor at least as fast as the control rate updates at every control step (as rate 0):
+// the schedule is only computed for slower ones, whose n stays far below 2^53 for any run the
+// engine accepts (duration <= kMaxDurationS), so the search below ends in a step or two. A
+// huge rate (1e300) used to spin there forever (n + 1 == n once n > 2^53); the loop is also
+// bounded outright.
 bool SensorSuite::due(Channel& c, double t_s) {
   constexpr double kTol = 1e-9;
   const double rate = c.timing.rate_hz;
-  if (rate <= 0.0) {
+  if (rate <= 0.0 || rate * period_s_ >= 1.0) {
     return true;
   }
   if (!c.started) {
@@ -119,10 +127,13 @@ bool SensorSuite::due(Channel& c, double t_s) {
     return false;
   }
   double n = std::floor((t_s + kTol - c.anchor_s) * rate) + 1.0;
-  while (c.anchor_s + n / rate <= t_s + kTol) {  // guards the rounding of the floor
-    n += 1.0;
+  for (int guard = 0; guard < 8 && c.anchor_s + n / rate <= t_s + kTol; ++guard) {
+    n += 1.0;  // guards the rounding of the floor
   }
   c.next_update_s = c.anchor_s + n / rate;
+  if (!(c.next_update_s > t_s)) {
+    c.next_update_s = t_s + period_s_;  // n lost to rounding: next step at the latest
+  }
   return true;
 }
 

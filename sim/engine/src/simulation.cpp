@@ -2,11 +2,19 @@
 
 #include <GeographicLib/Geocentric.hpp>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace acs::sim {
 
 namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+std::string fmt(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
 
 double angle_deg(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) * kRadToDeg;
@@ -23,8 +31,26 @@ bool Simulation::configure(const SimulationConfig& c, ControllerPort& port, std:
   if (!(std::isfinite(c.duration_s) && c.duration_s > 0.0)) {
     return fail("duration must be > 0");
   }
+  if (c.duration_s > kMaxDurationS) {
+    return fail("duration " + fmt(c.duration_s) + " s is past the limit of " + fmt(kMaxDurationS) +
+                " s");
+  }
   if (!(std::isfinite(c.control_period_s) && c.control_period_s > 0.0)) {
     return fail("control period must be > 0");
+  }
+  if (c.duration_s / c.control_period_s > static_cast<double>(kMaxSteps)) {
+    return fail("duration " + fmt(c.duration_s) + " s at a control period of " +
+                fmt(c.control_period_s) + " s is more than " +
+                std::to_string(kMaxSteps) + " control steps");
+  }
+  // The integrator cannot cover one control period in fewer than period / max_step_s steps.
+  if (c.control_period_s / c.plant.max_step_s >
+      static_cast<double>(c.plant.max_steps_per_call)) {
+    return fail("integrator.max_step_s = " + fmt(c.plant.max_step_s) +
+                " s would take more than " + std::to_string(c.plant.max_steps_per_call) +
+                " integrator steps per control period of " + fmt(c.control_period_s) +
+                " s (the limit per period); use at least " +
+                fmt(c.control_period_s / static_cast<double>(c.plant.max_steps_per_call)) + " s");
   }
   if (!c.e_B.allFinite() || std::fabs(c.e_B.norm() - 1.0) > 1e-6) {
     return fail("pointing axis e_B must be a unit vector");

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
 #include <stdexcept>
 
 namespace acs::sim {
@@ -198,6 +200,9 @@ bool Plant::configure(const PlantConfig& config, const PlantState& initial, std:
   if (!(config.max_step_s > 0.0) || !finite(config.max_step_s)) {
     return fail("max_step_s must be positive and finite");
   }
+  if (config.max_steps_per_call < 1) {
+    return fail("max_steps_per_call must be at least 1");
+  }
 
   // Initial state.
   if (!finite(initial.t_s)) return fail("initial time not finite");
@@ -253,7 +258,32 @@ void Plant::propagate(double dt_s, const Vec3& torque_B_Nm) {
   auto stepper = odeint::make_controlled(config_.abs_tol, config_.rel_tol, config_.max_step_s,
                                          Dopri5());
   const double first_step = std::min(dt_s, config_.max_step_s);
-  const std::size_t steps = odeint::integrate_adaptive(stepper, rhs, x, 0.0, dt_s, first_step);
+  // dt / max_step_s is a lower bound on the steps: refuse at once what cannot finish.
+  const double cap = static_cast<double>(config_.max_steps_per_call);
+  if (dt_s / config_.max_step_s > cap) {
+    throw std::runtime_error("Plant::propagate: " + std::to_string(dt_s) + " s with max_step_s = " +
+                             std::to_string(config_.max_step_s) + " s needs more than " +
+                             std::to_string(config_.max_steps_per_call) + " integrator steps");
+  }
+  // The observer sees every accepted step (integrate_adaptive calls it once per step and at
+  // the end): it stops an integration that would not end in reasonable time. It does not
+  // change the steps taken, so the results are those of the unobserved call.
+  std::uint64_t observed = 0;
+  const std::uint64_t max_calls = config_.max_steps_per_call + 1;
+  auto guard = [&observed, max_calls, dt_s, this](const OdeState&, double t) {
+    if (++observed > max_calls) {
+      char msg[320];
+      std::snprintf(msg, sizeof msg,
+                    "Plant::propagate: the integrator needed more than %llu steps for one "
+                    "interval of %.6g s (reached %.6g s): stiff dynamics (a tiny inertia, a huge "
+                    "torque or rate?) or a tiny integrator.max_step_s (%.6g s)",
+                    static_cast<unsigned long long>(config_.max_steps_per_call), dt_s, t,
+                    config_.max_step_s);
+      throw std::runtime_error(msg);
+    }
+  };
+  const std::size_t steps =
+      odeint::integrate_adaptive(stepper, rhs, x, 0.0, dt_s, first_step, guard);
 
   if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
     throw std::runtime_error("Plant::propagate: integration produced a non-finite state");

@@ -4,9 +4,22 @@
 //             then applies). The simulator owns time and runs as fast as the exchange.
 //   realtime: steps are paced by the wall clock (time_scale × real time); the task runs on
 //             its own fixed-rate clock and the newest torque at each step is applied.
-// Operator commands go out as ModeCommand; in lockstep the simulator waits for the task's
-// ControllerHealth to acknowledge the command counter before the next sample, so a command
-// is handled before the sample that follows it, as in-process.
+// One controller only: torques are accepted from one TorqueCommand writer, the first one
+// heard (on the secure profile only the pinned controller's writers get through at all). A
+// torque from another writer while that one is alive (heard within controller_handover_s and
+// still matched) is a second controller on the domain: the run stops with DdsRunError (the
+// simulator reports it and exits 1). A new writer after the accepted one went silent for
+// longer than that is a restarted task: it is accepted and counted (controller_switches).
+// ControllerHealth is read from one health writer the same way (others are counted, ignored).
+// No answer: once no torque has come for no_answer_timeout_s of wall time spent waiting for
+// one (lockstep: reply timeouts in a row, command acknowledgements; realtime: since the last
+// torque), the run stops with DdsRunError: the task has stopped or left the domain.
+// Operator commands go out as ModeCommand with the simulator's own counter (1, 2, ... per
+// run: the task keeps replay protection per writer). The simulator waits for the task's
+// ControllerHealth that acknowledges that counter (last_command_counter, published after the
+// command was written) and takes its last_command_status: 0 accepted, else refused (reported
+// with the status). In lockstep this happens before the next sample, so a command is handled
+// before the sample that follows it, as in-process.
 // Secure profile (prepare_security): the plant participant has the actuator identity and
 // accepts TorqueCommands only from the controller's participant (writer pin, see
 // acs::task::DdsIo); ModeCommands go out from a participant with the operator identity, the
@@ -17,10 +30,12 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "acs_sim/sample.hpp"
+#include "acs/task/health.hpp"
 #include "task/dds_io.hpp"
 
 namespace acs::sim {
@@ -34,8 +49,20 @@ struct DdsPortConfig {
   acs::task::DdsConfig qos{};
   double reply_timeout_s = 2.0;     // lockstep: wall time to wait for each answer
   double connect_timeout_s = 20.0;  // wall time to wait for the task to appear
+  double no_answer_timeout_s = 30.0;  // wall time without any answer before the run stops
+  // A torque writer other than the accepted one is a restarted controller (accepted) if the
+  // accepted one has been silent this long, else a second controller (the run stops).
+  double controller_handover_s = 1.0;
   double time_scale = 1.0;          // realtime: simulated seconds per wall second
   double control_period_s = 0.1;    // realtime pacing
+};
+
+// What the task answered to one ModeCommand.
+struct CommandRecord {
+  std::uint64_t counter = 0;
+  std::uint8_t kind = 0;               // acs_msg_MODE_* / TARGET_*
+  bool acknowledged = false;           // a health sample acknowledged the counter
+  std::uint8_t status = 0;             // last_command_status (acs::Status; 0 = accepted)
 };
 
 struct DdsPortStats {
@@ -44,13 +71,31 @@ struct DdsPortStats {
   std::uint64_t reply_timeouts = 0;
   std::uint64_t unmatched_replies = 0;  // answers to other samples, or SAFE zero torques
   std::uint64_t commands_sent = 0;
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_refused = 0;   // acknowledged with a status other than accepted
   std::uint64_t commands_unacknowledged = 0;
+  std::vector<CommandRecord> commands;
   std::vector<double> round_trip_s;     // lockstep: sample written → its answer taken
   acs_msg_ControllerHealth last_health{};
   bool have_health = false;
+  // One controller: the accepted TorqueCommand writer and what came from others.
+  std::uint64_t controller_writer = 0;      // publication handle (0: none heard yet)
+  std::uint32_t torque_writers_seen = 0;
+  std::uint32_t controller_switches = 0;    // a restarted controller taken over
+  std::uint64_t torques_other_writer = 0;   // from a writer that is not the accepted one
+  std::uint64_t health_other_writer = 0;
+  bool second_controller = false;           // the run stopped for it
+  bool no_answer = false;                   // the run stopped for no_answer_timeout_s
   // Secure profile: TorqueCommands refused because their writer is not the controller.
   std::uint64_t torques_refused = 0;
   std::uint32_t torque_writers_refused = 0;
+};
+
+// Why a DDS run cannot go on (second controller, no answer): exchange() and command() throw
+// it; the simulator stops the run with this message and exits 1.
+class DdsRunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class DdsPort final : public ControllerPort {
@@ -79,10 +124,19 @@ class DdsPort final : public ControllerPort {
 
  private:
   void take_health();
-  bool wait_for_ack(std::uint64_t counter, double timeout_s, bool& accepted);
+  // Takes torques into torques_ keeping only the accepted controller's (n of them); throws
+  // DdsRunError for a second controller.
+  void take_controller_torques(int& n);
+  bool accept_torque_writer(std::uint64_t writer, std::int64_t now_ns);
+  bool accept_health_writer(std::uint64_t writer, std::int64_t now_ns);
+  // Adds wall time spent waiting without an answer; throws DdsRunError past the timeout.
+  void no_answer_for(std::int64_t waited_ns, const char* what);
+  void answered(std::int64_t now_ns);
+  // Waits for the health that acknowledges `counter`; false if none came in time.
+  bool wait_for_ack(std::uint64_t counter, std::int64_t written_wall_ns, double timeout_s,
+                    std::uint8_t& status);
 
   DdsPortConfig cfg_{};
-  void take_torques_counted(int& n);
   acs::task::DdsIo io_{};
   // Secure profile: the operator participant's process (fork before any DDS entity).
   bool start_operator(std::string* error);
@@ -96,10 +150,23 @@ class DdsPort final : public ControllerPort {
   std::uint64_t command_counter_ = 0;
   std::int64_t realtime_start_ns_ = 0;
   std::uint64_t realtime_step_ = 0;
+  // One controller.
+  std::int64_t controller_heard_ns_ = 0;   // monotonic, last torque of the accepted writer
+  std::uint64_t health_writer_ = 0;
+  std::int64_t health_heard_ns_ = 0;
+  std::vector<std::uint64_t> torque_writers_;  // distinct writers seen (for the count)
+  // No answer.
+  std::int64_t unanswered_ns_ = 0;          // lockstep: waited without an answer since the last
+  std::int64_t last_answer_ns_ = 0;         // realtime: monotonic time of the last torque
   acs_msg_TorqueCommand torques_[acs::task::DdsIo::kMaxTake] = {};
+  acs::task::DdsIo::TakeInfo torque_info_[acs::task::DdsIo::kMaxTake] = {};
   acs_msg_ControllerHealth healths_[acs::task::DdsIo::kMaxTake] = {};
+  acs::task::DdsIo::TakeInfo health_info_[acs::task::DdsIo::kMaxTake] = {};
   TorqueReply last_realtime_reply_{};
 };
+
+// The task's counters of a ControllerHealth, by the list in acs/task/health.hpp.
+acs::task::TaskHealth task_health(const acs_msg_ControllerHealth& h);
 
 // Conversions (pure).
 acs_msg_SensorSample to_msg(const SensorSample& s);

@@ -1,5 +1,10 @@
 // Actuator model: per-axis torque limit, first-order lag, and a command timeout after which
-// the applied torque goes to zero. Ideal by default (no limit, no lag, 1 s timeout).
+// the applied torque goes to zero. Ideal by default (no lag, 1 s timeout) but never without a
+// limit: the default limit is kDefaultTorqueLimitNm per axis (10 N·m, the class of the largest
+// reaction wheels and small CMGs: far above what the paper's controllers command, 2 N·m at
+// most, so they are never clipped, yet physical, so a rogue or broken TorqueCommand of 1e9 N·m
+// is applied as 10 N·m). A scenario with a real actuator sets [actuator] torque_limit_Nm; a
+// limit above kMaxTorqueLimitNm is refused.
 #pragma once
 
 #include <cstdint>
@@ -9,11 +14,21 @@
 
 namespace acs::sim {
 
+inline constexpr double kDefaultTorqueLimitNm = 10.0;
+inline constexpr double kMaxTorqueLimitNm = 1.0e4;
+
 struct ActuatorConfig {
-  Vec3 torque_limit_Nm = Vec3::Constant(1e9);  // per axis, clipped (the actuator's physics)
+  // Per axis, clipped (the actuator's physics); default kDefaultTorqueLimitNm.
+  Vec3 torque_limit_Nm = Vec3::Constant(kDefaultTorqueLimitNm);
   double lag_time_constant_s = 0.0;            // 0: no lag
   double command_timeout_s = 1.0;              // no command for this long: torque → 0
 };
+
+// Whether a configuration keeps the default limit (plots draw no limit line then; campaigns
+// do not scale it).
+inline bool default_torque_limit(const ActuatorConfig& c) {
+  return (c.torque_limit_Nm.array() == kDefaultTorqueLimitNm).all();
+}
 
 class Actuator {
  public:

@@ -12,11 +12,13 @@
 //   torque    the torque answering a sample is lost on its way back (not applied);
 //   outage    the simulator sends nothing for outage_s wall seconds at simulated time
 //             outage_at_s (the task must declare the link lost, go SAFE and recover).
-// It also predicts, independently of the task's code, what the task must count: a delivered
-// sample is accepted if its sequence is above every one delivered before, else refused as
-// out of order (duplicates included); each gap below an accepted sequence is missing; an
-// accepted corrupted sample is rejected by the controller. The fault tests compare these
-// expectations with the task's ControllerHealth.
+// It also predicts, independently of the task's code, what the task must count (the rule of
+// docs/task.md for one writer): a delivered sample whose sequence is not above the last one
+// the task used is refused as out of order (duplicates included); one above it reaches the
+// controller, which rejects it if corrupted (the task then does not use it, so it moves
+// nothing but counts as seen) or uses it; the sequence numbers between a used sample and
+// the highest one seen or used before it, never delivered, are missing. The fault tests
+// compare these expectations with the task's ControllerHealth.
 #pragma once
 
 #include <cstdint>
@@ -118,8 +120,9 @@ class FaultInjectingPort final : public ControllerPort {
   std::uint32_t drop_burst_left_ = 0;
   std::uint32_t corrupt_burst_left_ = 0;
   bool outage_done_ = false;
-  bool have_max_ = false;
-  std::uint64_t max_delivered_ = 0;
+  bool have_used_ = false;            // the task has used a sample of this run
+  std::uint64_t last_used_ = 0;        // the sequence of the last sample the task used
+  std::uint64_t highest_seen_ = 0;     // the highest sequence it saw in order since then
   std::deque<Held> held_;
 };
 

@@ -24,6 +24,13 @@ struct TargetSpec {
   Vec3 q_I = Vec3::UnitX();        // inertial direction (unit)
 };
 
+// Engine guards: whatever the scenario loader or the command line lets through, the engine
+// refuses a run it could not finish. kMaxDurationS is the scenario loader's own bound on
+// [scenario] duration_s (1e8 s, three years); kMaxSteps bounds the control steps of one run
+// (1e8 s at 10 Hz), and so the telemetry (one row per step).
+inline constexpr double kMaxDurationS = 1.0e8;
+inline constexpr std::uint64_t kMaxSteps = 1'000'000'000ull;
+
 struct SimulationConfig {
   std::string name = "scenario";
   PlantConfig plant{};

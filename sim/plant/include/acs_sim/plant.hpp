@@ -82,6 +82,11 @@ struct PlantConfig {
   double abs_tol = 1e-12;
   double rel_tol = 1e-12;
   double max_step_s = 10.0;                     // upper bound on the internal step, > 0
+  // Guard: accepted integrator steps allowed in one propagate() call (one control period).
+  // Normal runs take one or two; a pathological configuration (max_step_s = 1e-300, an
+  // inertia of 1e-6 kg·m² under a real torque: stiff) would otherwise spin for hours.
+  // Exceeding it throws std::runtime_error (reported by the simulator as a failed run).
+  std::uint64_t max_steps_per_call = 10000;
 };
 
 struct PlantState {
@@ -109,7 +114,8 @@ class Plant {
   // The quaternion is renormalized once at the end of every call (the ODE preserves ‖Λ‖ only
   // up to the integration error; renormalizing keeps it a rotation without touching ω, r, v).
   // Throws std::logic_error if not configured, std::invalid_argument for dt < 0 or non-finite
-  // input, std::runtime_error (odeint) if step control fails; the state is unchanged then.
+  // input, std::runtime_error (odeint) if step control fails or more than max_steps_per_call
+  // steps would be needed; the state is unchanged then.
   void propagate(double dt_s, const Vec3& torque_B_Nm);
 
   const PlantState& state() const { return state_; }
