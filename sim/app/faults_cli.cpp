@@ -39,6 +39,14 @@ void add_fault_options(CLI::App& app, FaultConfig& cfg) {
   app.add_option("--fault-torque-loss", cfg.torque_loss_rate,
                  "Probability the torque answering a sample is lost (not applied)")
       ->group(g)->check(prob)->type_name("P");
+  app.add_option("--fault-glitch", cfg.glitch_rate,
+                 "Probability per step that a copy of the sample with a corrupt sequence or time "
+                 "(far ahead, older, a year ahead, an hour earlier) goes before it")
+      ->group(g)->check(prob)->type_name("P");
+  app.add_option("--fault-second-writer", cfg.second_writer_rate,
+                 "Probability per step that a second sensor writer publishes a copy of the sample "
+                 "before it (the task must keep using the first writer)")
+      ->group(g)->check(prob)->type_name("P");
   app.add_option("--fault-outage-at", cfg.outage_at_s,
                  "Simulated time (s) at which the simulator stops sending for --fault-outage wall seconds")
       ->group(g)->check(CLI::Range(0.0, acs::sim::kMaxDurationS))->type_name("S");
@@ -60,6 +68,8 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
       {"corrupted", c.corrupted},
       {"torques_lost", c.torques_lost},
       {"outages", c.outages},
+      {"glitches", c.glitches},
+      {"second_writer_samples", c.second_writer_samples},
       {"samples_written", c.samples_written},
       {"steps_without_torque", c.steps_without_torque},
       {"replies_missing_unexpected", c.replies_missing_unexpected},
@@ -70,6 +80,8 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
       {"samples_out_of_order", c.expect_out_of_order},
       {"samples_missing", c.expect_missing},
       {"link_losses", c.expect_link_losses},
+      {"sequence_jumps", c.expect_sequence_jumps},
+      {"samples_other_writer", c.expect_other_writer},
   };
   json j = {{"injected", inj}, {"expected_task_counts", exp}};
   if (task != nullptr) {
@@ -79,8 +91,12 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
         {"samples_out_of_order", task->samples_out_of_order},
         {"samples_missing", task->samples_missing},
         {"link_losses", task->link_losses},
+        {"sequence_jumps", task->sequence_jumps},
+        {"samples_other_writer", task->samples_other_writer},
     };
     j["counts_match"] = task->samples_received == c.expect_received &&
+                        task->sequence_jumps == c.expect_sequence_jumps &&
+                        task->samples_other_writer == c.expect_other_writer &&
                         task->samples_rejected == c.expect_rejected &&
                         task->samples_out_of_order == c.expect_out_of_order &&
                         task->samples_missing == c.expect_missing &&
@@ -94,14 +110,17 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
 
 bool print_fault_table(const FaultCounts& c, const TaskCounts* task) {
   std::printf("  faults        dropped %llu (in bursts %llu), delayed %llu, reordered %llu, "
-              "duplicated %llu, corrupted %llu, torques lost %llu, outages %llu\n",
+              "duplicated %llu, corrupted %llu, torques lost %llu, outages %llu, glitches %llu, "
+              "second writer %llu\n",
               static_cast<unsigned long long>(c.dropped),
               static_cast<unsigned long long>(c.dropped_in_bursts),
               static_cast<unsigned long long>(c.delayed), static_cast<unsigned long long>(c.reordered),
               static_cast<unsigned long long>(c.duplicated),
               static_cast<unsigned long long>(c.corrupted),
               static_cast<unsigned long long>(c.torques_lost),
-              static_cast<unsigned long long>(c.outages));
+              static_cast<unsigned long long>(c.outages),
+              static_cast<unsigned long long>(c.glitches),
+              static_cast<unsigned long long>(c.second_writer_samples));
   struct Row {
     const char* name;
     std::uint64_t expected;
@@ -113,6 +132,8 @@ bool print_fault_table(const FaultCounts& c, const TaskCounts* task) {
       {"out of order", c.expect_out_of_order, task ? task->samples_out_of_order : 0},
       {"missing", c.expect_missing, task ? task->samples_missing : 0},
       {"link losses", c.expect_link_losses, task ? task->link_losses : 0},
+      {"sequence jumps", c.expect_sequence_jumps, task ? task->sequence_jumps : 0},
+      {"other writer", c.expect_other_writer, task ? task->samples_other_writer : 0},
   };
   bool all = task != nullptr;
   std::printf("  %-18s %12s %12s\n", "task count", "expected", "counted");

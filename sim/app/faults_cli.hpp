@@ -20,6 +20,8 @@ struct TaskCounts {
   std::uint64_t samples_out_of_order = 0;
   std::uint64_t samples_missing = 0;
   std::uint64_t link_losses = 0;
+  std::uint64_t sequence_jumps = 0;
+  std::uint64_t samples_other_writer = 0;
 };
 nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task);
 // Prints the table on stdout; returns true if every expected count matches the task's.

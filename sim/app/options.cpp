@@ -96,10 +96,10 @@ int parse_options(int argc, char** argv, Options& o) {
       ->check(CLI::IsMember({"in-process", "dds-lockstep", "dds-realtime"}))
       ->capture_default_str();
   app.add_option("--domain", o.domain,
-                 "DDS domain id 0..232 (default: [dds] domain_id of the controller config); "
+                 "DDS domain id 0..230 (the domains the security permissions grant) (default: [dds] domain_id of the controller config); "
                  "the task must use the same one and the same CYCLONEDDS_URI")
       ->type_name("N")
-      ->check(CLI::Range(0, 232));
+      ->check(CLI::Range(0, 230));
   app.add_option("--time-scale", o.time_scale, "dds-realtime: simulated seconds per wall second")
       ->type_name("X")
       ->check(CLI::Range(0.01, 100.0))
@@ -229,9 +229,11 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
     if (!o.faults.validate(&why)) {
       return fail("--fault-*: " + why);
     }
-    // Up to delay_max held samples, the current one and its duplicate can go out in one step:
-    // the reader must keep them all (KEEP_LAST), or DDS itself would drop some uncounted.
-    const std::uint32_t need = o.faults.delay_steps_max + 3;
+    // Up to delay_max held samples, a glitch copy, a second writer's copy, the current one and
+    // its duplicate can go out in one step: the reader must keep them all (KEEP_LAST), or DDS
+    // itself would drop some uncounted.
+    const std::uint32_t need = o.faults.delay_steps_max + 3 + (o.faults.glitch_rate > 0.0 ? 1 : 0) +
+                               (o.faults.second_writer_rate > 0.0 ? 1 : 0);
     if (spec.task.dds.history_depth < need) {
       return fail("--fault-*: " + spec.controller_config_path + ": dds.history_depth = " +
                   std::to_string(spec.task.dds.history_depth) +

@@ -153,6 +153,8 @@ int run_over_dds(const Options& o, const ScenarioSpec& spec) {
     task_counts.samples_out_of_order = d.task.samples_out_of_order;
     task_counts.samples_missing = d.task.samples_missing;
     task_counts.link_losses = d.task.link_losses;
+    task_counts.sequence_jumps = d.task.sequence_jumps;
+    task_counts.samples_other_writer = d.task.samples_other_writer;
   }
   const TaskCounts* tc = have_task_counts ? &task_counts : nullptr;
   if (inject) {

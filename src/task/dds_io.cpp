@@ -330,7 +330,7 @@ void DdsIo::close() noexcept {
     dds_delete(participant_);
   }
   participant_ = 0;
-  sample_reader_ = sample_writer_ = torque_reader_ = torque_writer_ = 0;
+  sample_reader_ = sample_writer_ = second_sample_writer_ = torque_reader_ = torque_writer_ = 0;
   mode_reader_ = mode_writer_ = health_reader_ = health_writer_ = 0;
   waitset_ = primary_condition_ = command_condition_ = 0;
   pinned_reader_ = 0;
@@ -424,6 +424,26 @@ bool DdsIo::write_health(const acs_msg_ControllerHealth& h) noexcept {
 }
 bool DdsIo::write_sample(const acs_msg_SensorSample& s) noexcept {
   return sample_writer_ > 0 && dds_write(sample_writer_, &s) == DDS_RETCODE_OK;
+}
+bool DdsIo::write_sample_second_writer(const acs_msg_SensorSample& s) noexcept {
+  if (second_sample_writer_ <= 0) {
+    if (sample_writer_ <= 0) {
+      return false;
+    }
+    // Same topic and QoS as the first writer (init-like: allocates once, at the first call).
+    dds_qos_t* q = dds_create_qos();
+    if (dds_get_qos(sample_writer_, q) != DDS_RETCODE_OK) {
+      dds_delete_qos(q);
+      return false;
+    }
+    second_sample_writer_ = dds_create_writer(participant_, dds_get_topic(sample_writer_), q, nullptr);
+    dds_delete_qos(q);
+    if (second_sample_writer_ <= 0) {
+      second_sample_writer_ = 0;
+      return false;
+    }
+  }
+  return dds_write(second_sample_writer_, &s) == DDS_RETCODE_OK;
 }
 bool DdsIo::write_mode_command(const acs_msg_ModeCommand& c) noexcept {
   return mode_writer_ > 0 && dds_write(mode_writer_, &c) == DDS_RETCODE_OK;

@@ -118,6 +118,8 @@ void Executive::handle_commands(std::int64_t now) noexcept {
 void Executive::count_refusal(SampleVerdict v) noexcept {
   if (v == SampleVerdict::kOtherWriter) {
     ++health_.samples_other_writer;
+  } else if (v == SampleVerdict::kJump) {
+    ++health_.sequence_jumps;
   } else {
     ++health_.samples_out_of_order;
   }
@@ -176,9 +178,7 @@ bool Executive::process_sample(const ReceivedSample& r, std::int64_t now, bool r
   controller_.step(to_inputs(s), out_);
   const bool valid = controller_.counters().inputs_rejected == rejected_before;
   if (valid) {
-    bool jump = false;
-    health_.samples_missing += gate_.commit(a, s.sequence, s.t_ns, now, &jump);
-    health_.sequence_jumps += jump ? 1U : 0U;
+    health_.samples_missing += gate_.commit(a, s.sequence, s.t_ns, now);
     switch (a.start) {
       case StreamStart::kSwitch: ++health_.sample_writer_switches; break;
       case StreamStart::kRestart: ++health_.stream_restarts; break;

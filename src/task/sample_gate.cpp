@@ -59,22 +59,13 @@ void SampleGate::note_refused_in_order(const Admission& a, std::uint64_t sequenc
 }
 
 std::uint64_t SampleGate::commit(const Admission& a, std::uint64_t sequence, std::int64_t t_ns,
-                                 std::int64_t now_ns, bool* jump) noexcept {
+                                 std::int64_t now_ns) noexcept {
   Stream& s = streams_[a.slot];
   std::uint64_t missing = 0;
-  if (jump != nullptr) {
-    *jump = false;
-  }
   if (a.start == StreamStart::kNone && s.have_last) {
     const std::uint64_t last = s.highest_seen > s.last_sequence ? s.highest_seen : s.last_sequence;
     if (sequence > last) {
-      missing = sequence - last - 1;
-      if (missing > kMaxGap) {
-        missing = 0;
-        if (jump != nullptr) {
-          *jump = true;
-        }
-      }
+      missing = sequence - last - 1;  // <= kMaxGap: larger jumps are refused in admit()
     }
   }
   s.have_last = true;

@@ -8,7 +8,7 @@
 // operations. Properties (abort on violation), on every input:
 //   * every torque written is finite and within the per-axis limits (SAFE zero torques too);
 //   * counts add up: each received sample is answered (a cycle), refused (other writer, out
-//     of order, clock ahead) or, in realtime, stale; each command is accepted, rejected or
+//     of order, jump, clock ahead) or, in realtime, stale; each command is accepted, rejected or
 //     replayed; torques published = cycles + zero torques;
 //   * afterwards, a well-behaved writer that starts fresh (sequence 1, its own clock) is used
 //     within the resynchronization window (plus one period), and stays used.
@@ -62,7 +62,8 @@ struct Harness {
   void check_counts() const {
     const task::TaskHealth& h = exec.health();
     FUZZ_CHECK(h.samples_received == h.cycles + h.samples_other_writer + h.samples_out_of_order +
-                                         h.samples_ahead + (h.samples_stale - empty_ticks));
+                                         h.sequence_jumps + h.samples_ahead +
+                                         (h.samples_stale - empty_ticks));
     FUZZ_CHECK(h.samples_rejected <= h.cycles);
     // Every torque written reached the bus; beyond one per cycle, at most two SAFE zero
     // torques per executive call (the loss itself, and realtime's one per tick).

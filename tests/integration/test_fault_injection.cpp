@@ -154,7 +154,8 @@ void expect_accounted(const SimRun& r) {
   const json& f = r.summary.at("faults");
   EXPECT_TRUE(f.at("counts_match").get<bool>()) << f.dump(2);
   for (const char* k : {"samples_received", "samples_rejected", "samples_out_of_order",
-                        "samples_missing", "link_losses"}) {
+                        "samples_missing", "link_losses", "sequence_jumps",
+                        "samples_other_writer"}) {
     EXPECT_EQ(u(f, "expected_task_counts", k), u(f, "task_counts", k)) << k;
   }
   // Every in-order sample was answered; each step without a torque is an injected fault.
@@ -203,7 +204,11 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"reorder", 33, {"--fault-reorder", "0.05"}, "reordered"},
         FaultCase{"duplicate", 34, {"--fault-duplicate", "0.05"}, "duplicated"},
         FaultCase{"corrupt", 35, {"--fault-corrupt", "0.05"}, "corrupted"},
-        FaultCase{"torque_loss", 36, {"--fault-torque-loss", "0.05"}, "torques_lost"}),
+        FaultCase{"torque_loss", 36, {"--fault-torque-loss", "0.05"}, "torques_lost"},
+        // Issue 12: corrupt sequence numbers and times (far ahead, older, a year ahead, an
+        // hour earlier) and a second sensor writer: each costs the glitching sample only.
+        FaultCase{"glitch", 43, {"--fault-glitch", "0.05"}, "glitches"},
+        FaultCase{"second_writer", 44, {"--fault-second-writer", "0.05"}, "second_writer_samples"}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return std::string(i.param.name); });
 
 // A burst of bad samples longer than invalid_steps_to_safe (5): the task latches SAFE, its

@@ -212,26 +212,42 @@ TEST(Executive, ASampleFromAnotherWriterCannotLockTheRealOneOut) {
   }
 }
 
-// The same sample from the real writer itself (a glitching sensor clock): with bad data it
-// moves nothing; with valid data it is used, and the stream resynchronizes within the window.
-TEST(Executive, AGlitchOfTheWritersOwnSequenceResynchronizesWithinTheWindow) {
+// The same sample from the real writer itself (a glitching sensor counter or clock): with
+// bad data it moves nothing; with valid data it is a jump, refused, and costs that sample
+// only. A writer that restarts its numbering lower without the restart flag is refused for
+// the resync window at most, then resynchronized.
+TEST(Executive, AGlitchOfTheWritersOwnSequenceCostsOneSampleAndARealRenumberingTheWindow) {
   {
     Rig r;
     r.good_step();
     r.push(nan_sample(~0ULL, 9'000'000'000'000'000'000LL));
     r.exec->lockstep_cycle();
-    EXPECT_EQ(r.health().samples_rejected, 1u);
     EXPECT_EQ(r.good_step().sample_sequence, r.seq);  // at once: the stream did not advance
-    EXPECT_EQ(r.health().samples_rejected, 1u);       // and its data were used
+    EXPECT_EQ(r.health().samples_rejected + r.health().sequence_jumps, 1u);
     EXPECT_EQ(r.exec->sample_gate().active_writer(), kSensor);
     EXPECT_EQ(r.health().samples_missing, 0u);
     EXPECT_EQ(r.health().resyncs, 0u);
   }
-  {
+  for (const bool time_glitch : {false, true}) {
     Rig r;
     r.good_step();
-    r.push(sample(~0ULL, 9'000'000'000'000'000'000LL));
-    r.exec->lockstep_cycle();  // valid data: used
+    const std::uint64_t seq = time_glitch ? r.seq + 1 : ~0ULL;
+    const std::int64_t t = time_glitch ? 9'000'000'000'000'000'000LL : r.t_ns + 1;
+    r.push(sample(seq, t));  // valid data
+    r.exec->lockstep_cycle();
+    EXPECT_EQ(r.health().sequence_jumps, 1u);
+    EXPECT_EQ(r.health().cycles, 1u);  // refused before the controller
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_EQ(r.good_step().sample_sequence, r.seq) << "time glitch " << time_glitch;
+    }
+    EXPECT_EQ(r.health().samples_missing, 0u);  // no wrap-around
+    EXPECT_EQ(r.health().resyncs, 0u);
+  }
+  {
+    Rig r;
+    r.seq = 5000;
+    for (int i = 0; i < 5; ++i) r.good_step();
+    r.seq = 0;  // renumbered from 1, no restart flag
     int refused = 0;
     while (r.good_step().sample_sequence != r.seq) {
       ++refused;
@@ -241,8 +257,7 @@ TEST(Executive, AGlitchOfTheWritersOwnSequenceResynchronizesWithinTheWindow) {
     EXPECT_LE(refused, 11);
     EXPECT_GE(refused, 9);
     EXPECT_EQ(r.health().resyncs, 1u);
-    EXPECT_EQ(r.health().samples_missing, 0u);  // no wrap-around: a jump, not a gap
-    EXPECT_EQ(r.health().sequence_jumps, 1u);
+    EXPECT_EQ(r.health().samples_missing, 0u);
     for (int i = 0; i < 5; ++i) {
       EXPECT_EQ(r.good_step().sample_sequence, r.seq);
     }
@@ -253,38 +268,29 @@ TEST(Executive, RealtimeDoesNotStayInSafeAfterAGlitch) {
   // In realtime the task stayed in SAFE indefinitely after the glitch.
   Rig r;
   std::int64_t wake = r.clock.t;
-  auto tick = [&](const SensorSampleMsg* s, WriterId w) {
+  auto tick = [&](const SensorSampleMsg& s) {
     r.advance(kPeriod);
     wake += kPeriod;
-    if (s != nullptr) {
-      r.push(*s, w);
-    }
+    r.push(s, kSensor);
     r.exec->realtime_tick(wake);
   };
   for (int i = 0; i < 5; ++i) {
     ++r.seq;
     r.t_ns += kPeriod;
-    const SensorSampleMsg s = sample(r.seq, r.t_ns);
-    tick(&s, kSensor);
+    tick(sample(r.seq, r.t_ns));
   }
-  const SensorSampleMsg evil = sample(~0ULL, 9'000'000'000'000'000'000LL);
-  tick(&evil, kSensor);
-  int ticks_until_ok = 0;
-  std::uint64_t cycles_before = r.health().cycles;
-  while (true) {
+  tick(sample(~0ULL, 9'000'000'000'000'000'000LL));
+  const std::uint64_t cycles_before = r.health().cycles;
+  for (int i = 0; i < 20; ++i) {
     ++r.seq;
     r.t_ns += kPeriod;
-    const SensorSampleMsg s = sample(r.seq, r.t_ns);
-    tick(&s, kSensor);
-    ++ticks_until_ok;
-    if (r.health().cycles > cycles_before) {
-      break;
-    }
-    ASSERT_LT(ticks_until_ok, 100);
+    tick(sample(r.seq, r.t_ns));
   }
-  EXPECT_LE(ticks_until_ok, 11);
-  EXPECT_EQ(r.health().resyncs, 1u);
-  EXPECT_LT(r.health().samples_missing, 100u);
+  EXPECT_EQ(r.health().cycles, cycles_before + 20);  // every tick after the glitch stepped
+  EXPECT_EQ(r.health().sequence_jumps, 1u);
+  EXPECT_EQ(r.health().samples_missing, 0u);
+  EXPECT_TRUE(r.health().link_ok);
+  EXPECT_EQ(r.exec->controller().mode(), Mode::kStabilize);
 }
 
 // ------------------------------------------------------------- writers: two at once, switch

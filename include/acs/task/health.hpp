@@ -22,7 +22,7 @@
   X(samples_rejected, std::uint64_t, "data the controller refused (invalid values)")           \
   X(samples_out_of_order, std::uint64_t, "duplicate, older sequence, or time not increasing")  \
   X(samples_missing, std::uint64_t, "sequence gaps of the active writer")                      \
-  X(sequence_jumps, std::uint64_t, "forward jumps too large to be gaps (not counted missing)") \
+  X(sequence_jumps, std::uint64_t, "sequence or time far ahead: a glitch, refused, not a gap") \
   X(samples_ahead, std::uint64_t, "source time ahead of the reception clock (refused)")        \
   X(samples_other_writer, std::uint64_t, "from a sensor writer that is not the active one")   \
   X(sample_writers_seen, std::uint64_t, "distinct sensor writers seen")                        \

@@ -14,8 +14,10 @@
 //     sample takes over (a writer switch: its stream starts fresh).
 //   - A restart of the same writer's stream is explicit (kSensorStreamRestart on a sample
 //     whose data pass validation), never "sequence 1" alone.
+//   - A forward jump of the sequence (more than 10^6) or of the time (more than a day) is a
+//     glitch, refused, not a gap: one corrupt counter or clock costs one sample.
 //   - Resynchronization: a writer whose samples have all been refused by its stream rules
-//     (duplicate, out of order, time not increasing) for the resync window gets its stream
+//     (duplicate, out of order, time not increasing, jump) for the resync window gets its stream
 //     restarted at its next valid sample. No single sample and no sequence of samples can
 //     make the gate refuse a well-behaved writer for longer than the window.
 //
@@ -36,6 +38,7 @@ enum class SampleVerdict : std::uint8_t {
   kOutOfOrder,          // sequence lower than the last committed one
   kTimeNotIncreasing,   // sequence higher but sample time not
   kOtherWriter,         // not the active writer, and the active one holds its role
+  kJump,                // sequence or time far ahead of the last committed one: a glitch
 };
 
 // Why a stream starts again at an admitted sample (none for an ordinary in-order sample).
@@ -71,13 +74,16 @@ class SampleGate {
   // The sample was refused after admission (clock checks or bad data): the stream does not
   // advance, but its sequence is remembered so that it does not count as missing.
   void note_refused_in_order(const Admission& a, std::uint64_t sequence) noexcept;
-  // The admitted sample was used: its writer becomes active and its stream advances.
-  // Returns the sequence numbers skipped since the last committed (or seen) sample; a
-  // forward jump of more than kMaxGap is no gap (a corrupt or reset sequence): it returns 0
-  // and sets *jump.
+  // A forward jump of the sequence by more than kMaxGap, or of the sample time by more
+  // than kMaxTimeJumpNs, over the last committed sample is no gap but a glitch (a corrupt
+  // counter or clock): refused (kJump) like an out-of-order sample, so that one such sample
+  // costs one sample, not the resync window. A writer that really jumped is resynchronized.
   static constexpr std::uint64_t kMaxGap = 1'000'000;
+  static constexpr std::int64_t kMaxTimeJumpNs = 86'400'000'000'000;  // one day
+  // The admitted sample was used: its writer becomes active and its stream advances.
+  // Returns the sequence numbers skipped since the last committed (or seen) sample.
   std::uint64_t commit(const Admission& a, std::uint64_t sequence, std::int64_t t_ns,
-                       std::int64_t now_ns, bool* jump = nullptr) noexcept;
+                       std::int64_t now_ns) noexcept;
 
   bool has_active() const noexcept { return active_ >= 0; }
   // The bus says the active writer has gone: the next writer with a valid sample takes over
@@ -167,6 +173,10 @@ Admission SampleGate::admit(WriterId writer, std::uint64_t sequence, std::int64_
     v = SampleVerdict::kOutOfOrder;
   } else if (t_ns <= s.last_t_ns) {
     v = SampleVerdict::kTimeNotIncreasing;
+  } else if (sequence - s.last_sequence > kMaxGap ||
+             static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(s.last_t_ns) >
+                 static_cast<std::uint64_t>(kMaxTimeJumpNs)) {
+    v = SampleVerdict::kJump;  // both differences are positive here: no overflow
   }
   if (v == SampleVerdict::kAccept) {
     s.refusing = false;

@@ -481,6 +481,12 @@ bool DdsPort::send_unanswered(const SensorSample& sample) {
   return ok;
 }
 
+bool DdsPort::send_from_second_writer(const SensorSample& sample) {
+  const bool ok = io_.write_sample_second_writer(to_msg(sample));
+  ++stats_.samples_sent;
+  return ok;
+}
+
 // The acknowledgement of `counter`: a health sample of the accepted controller that reports
 // it as the last command handled and was published after the command was written (its source
 // timestamp, same wall clock), or that counts more handled commands than the last health seen

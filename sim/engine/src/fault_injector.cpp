@@ -27,7 +27,8 @@ void sleep_wall(double s) {
 bool FaultConfig::any() const {
   return drop_rate > 0.0 || drop_burst_rate > 0.0 || delay_rate > 0.0 || reorder_rate > 0.0 ||
          duplicate_rate > 0.0 || corrupt_rate > 0.0 || corrupt_burst_rate > 0.0 ||
-         torque_loss_rate > 0.0 || outage_at_s >= 0.0;
+         torque_loss_rate > 0.0 || outage_at_s >= 0.0 || glitch_rate > 0.0 ||
+         second_writer_rate > 0.0;
 }
 
 bool FaultConfig::validate(std::string* error) const {
@@ -44,7 +45,9 @@ bool FaultConfig::validate(std::string* error) const {
                {"delay_rate", delay_rate},         {"reorder_rate", reorder_rate},
                {"duplicate_rate", duplicate_rate}, {"corrupt_rate", corrupt_rate},
                {"corrupt_burst_rate", corrupt_burst_rate},
-               {"torque_loss_rate", torque_loss_rate}};
+               {"torque_loss_rate", torque_loss_rate},
+               {"glitch_rate", glitch_rate},
+               {"second_writer_rate", second_writer_rate}};
   for (const auto& pr : probs) {
     if (!probability(pr.p)) {
       return fail(pr.key, "must be a probability in [0, 1], got " + std::to_string(pr.p));
@@ -139,6 +142,31 @@ void FaultInjectingPort::deliver(const SensorSample& s, bool corrupted) {
   highest_seen_ = s.sequence;
 }
 
+void FaultInjectingPort::send_glitch(const SensorSample& sample) {
+  SensorSample g = sample;
+  const std::uint64_t kind = rng_() % 4u;
+  const std::uint64_t k = rng_() % 4u;
+  switch (kind) {
+    case 0: g.sequence = ~0ULL - k; break;                          // far ahead: a jump
+    case 1: g.t_ns = sample.t_ns + 31'557'600'000'000'000LL; break;  // a year ahead: a jump
+    case 2: g.sequence = last_used_ > k ? last_used_ - k : 0; break; // not above the last used
+    default: g.t_ns = sample.t_ns - 3'600'000'000'000LL; break;      // an hour earlier
+  }
+  ++counts_.samples_written;
+  ++counts_.expect_received;
+  ++counts_.glitches;
+  // The task's view (docs/task.md): a sequence not above the last one used, or a time not
+  // above the last used sample's, is out of order; a sequence or time far ahead a jump.
+  // The last used sample's time is below this step's sample time (times increase).
+  if (kind == 2 || kind == 3) {
+    ++counts_.expect_out_of_order;
+  } else {
+    ++counts_.expect_sequence_jumps;
+  }
+  inner_->send_unanswered(g);
+  last_faults_ |= kFaultGlitch;
+}
+
 bool FaultInjectingPort::send_unanswered(const SensorSample& sample) {
   return inner_->send_unanswered(sample);
 }
@@ -186,6 +214,8 @@ void FaultInjectingPort::exchange(const SensorSample& sample, TorqueReply& reply
   const bool duplicate = chance(cfg_.duplicate_rate);
   const bool lose_torque = chance(cfg_.torque_loss_rate);
   const std::uint64_t delay_steps = 1 + rng_() % cfg_.delay_steps_max;
+  const bool glitch = cfg_.glitch_rate > 0.0 && chance(cfg_.glitch_rate);
+  const bool second_writer = cfg_.second_writer_rate > 0.0 && chance(cfg_.second_writer_rate);
 
   bool drop = false;
   if (drop_burst_left_ > 0) {
@@ -245,6 +275,21 @@ void FaultInjectingPort::exchange(const SensorSample& sample, TorqueReply& reply
     return;
   }
 
+  // Glitches and a second writer's copies go before the step's own sample, once the task has
+  // used a sample of this run (before that, a copy could become its first sample).
+  if (glitch && have_used_) {
+    send_glitch(s);
+  }
+  // Not right after the outage: the task's active writer has then been silent for longer
+  // than its resynchronization window, and the copy would rightly take over.
+  if (second_writer && have_used_ && !(last_faults_ & kFaultOutage) &&
+      inner_->send_from_second_writer(s)) {
+    ++counts_.samples_written;
+    ++counts_.expect_received;
+    ++counts_.expect_other_writer;
+    ++counts_.second_writer_samples;
+    last_faults_ |= kFaultSecondWriter;
+  }
   deliver(s, corrupted);
   inner_->exchange(s, reply);
   if (!reply.received) {

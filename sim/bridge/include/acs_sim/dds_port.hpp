@@ -113,6 +113,8 @@ class DdsPort final : public ControllerPort {
   bool command(const TimedCommand& cmd) override;
   // Publishes a sample and does not wait (its answer, if any, is counted unmatched later).
   bool send_unanswered(const SensorSample& sample) override;
+  // The same from a second sensor writer of this participant (fault injection).
+  bool send_from_second_writer(const SensorSample& sample) override;
   // Sends a ModeCommand as given (its counter is set here) and waits for the task's answer:
   // true if accepted. For tests and operator tools that send kinds TimedCommand lacks.
   bool command_raw(acs_msg_ModeCommand m);

@@ -11,7 +11,14 @@
 //             or a non-unit quaternion (random rate, and bursts long enough to force SAFE);
 //   torque    the torque answering a sample is lost on its way back (not applied);
 //   outage    the simulator sends nothing for outage_s wall seconds at simulated time
-//             outage_at_s (the task must declare the link lost, go SAFE and recover).
+//             outage_at_s (the task must declare the link lost, go SAFE and recover);
+//   glitch    before a step's sample, a copy with a corrupt sequence or time is sent (no
+//             answer awaited): a sequence far ahead (2^64-1-k) or a time a year ahead (the
+//             task refuses a jump), an older sequence or an earlier time (out of order);
+//   second    before a step's sample, a copy is published by a second sensor writer (the
+//             task uses the first writer and counts the other's samples).
+// The glitch and second-writer draws are taken only when their rate is above 0, so that the
+// other faults of a seed fall where they fell before these existed.
 // It also predicts, independently of the task's code, what the task must count (the rule of
 // docs/task.md for one writer): a delivered sample whose sequence is not above the last one
 // the task used is refused as out of order (duplicates included); one above it reaches the
@@ -45,6 +52,8 @@ struct FaultConfig {
   double torque_loss_rate = 0.0;       // probability per answered sample
   double outage_at_s = -1.0;           // simulated time of the outage (< 0: none)
   double outage_s = 0.0;               // wall seconds without samples
+  double glitch_rate = 0.0;            // probability per step of a corrupt-sequence/time copy
+  double second_writer_rate = 0.0;     // probability per step of a second writer's copy
 
   bool any() const;
   // Checks ranges; false with "key: reason" in *error.
@@ -61,6 +70,8 @@ enum FaultBit : std::uint32_t {
   kFaultTorqueLost = 1u << 5,
   kFaultOutage = 1u << 6,      // the outage happened before this step
   kFaultLateSent = 1u << 7,    // one or more held samples were sent at this step
+  kFaultGlitch = 1u << 8,      // a corrupt-sequence or corrupt-time copy went before it
+  kFaultSecondWriter = 1u << 9,  // a second writer's copy went before it
 };
 
 struct FaultCounts {
@@ -74,6 +85,8 @@ struct FaultCounts {
   std::uint64_t corrupted = 0;         // corrupted samples sent (in order or not)
   std::uint64_t torques_lost = 0;
   std::uint64_t outages = 0;
+  std::uint64_t glitches = 0;          // corrupt-sequence or corrupt-time copies sent
+  std::uint64_t second_writer_samples = 0;
   std::uint64_t samples_written = 0;   // every write, duplicates and late ones included
   // What the task must count (the bookkeeping described above).
   std::uint64_t expect_received = 0;
@@ -81,6 +94,8 @@ struct FaultCounts {
   std::uint64_t expect_missing = 0;
   std::uint64_t expect_rejected = 0;
   std::uint64_t expect_link_losses = 0;
+  std::uint64_t expect_sequence_jumps = 0;
+  std::uint64_t expect_other_writer = 0;
   // What the simulator saw: steps without a torque, by cause.
   std::uint64_t steps_without_torque = 0;
   std::uint64_t replies_missing_unexpected = 0;  // no answer though the sample went in order
@@ -108,6 +123,7 @@ class FaultInjectingPort final : public ControllerPort {
   bool chance(double p);
   void corrupt(SensorSample& s);
   void deliver(const SensorSample& s, bool corrupted);  // bookkeeping of one write
+  void send_glitch(const SensorSample& s);              // a corrupt-sequence/time copy
   void release_due(std::uint64_t step);
 
   FaultConfig cfg_{};

@@ -56,6 +56,9 @@ class ControllerPort {
   // Sends a sample without waiting for an answer (fault injection: duplicates and late
   // samples). A port without a bus cannot do this and returns false.
   virtual bool send_unanswered(const SensorSample& /*sample*/) { return false; }
+  // The same from a second sensor writer of the simulator (fault injection: a competing
+  // sensor). A port without one returns false.
+  virtual bool send_from_second_writer(const SensorSample& /*sample*/) { return false; }
 };
 
 }  // namespace acs::sim
