@@ -250,11 +250,11 @@ TEST(AcsSimCli, CommandLineErrorsExitWith2) {
   // timeout, with a message that says what to check.
   // A build without DDS (ACS_WITH_DDS=OFF, e.g. the sanitizer step's) refuses them: bad input.
   for (const char* mode : {"dds-lockstep", "dds-realtime"}) {
-    const Outcome r = run({"--scenario", sc, "--controller", mode, "--domain", "231",
+    const Outcome r = run({"--scenario", sc, "--controller", mode, "--domain", "229",
                            "--connect-timeout", "0.5", "--out", "x", "--quiet"}, d);
 #if ACS_TEST_WITH_DDS
     EXPECT_EQ(r.rc, 1) << mode;
-    EXPECT_NE(r.err.find("no acs_task answered on DDS domain 231"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no acs_task answered on DDS domain 229"), std::string::npos) << r.err;
 #else
     EXPECT_EQ(r.rc, 2) << mode;
     EXPECT_NE(r.err.find("this build has no DDS (ACS_WITH_DDS=OFF)"), std::string::npos) << r.err;

@@ -32,9 +32,11 @@ Actuator configured(const ActuatorConfig& c) {
 // Time on the control grid, formed as the simulation forms it.
 double t_of(int k) { return static_cast<double>(k) * kDt; }
 
-TEST(Actuator, DefaultIsIdeal) {
+// Ideal by default (no lag, no timeout) within a physical default limit of 10 N·m per axis
+// (it was 1e9 N·m, which let any controller's torque through; issue 12).
+TEST(Actuator, DefaultIsIdealWithinAPhysicalLimit) {
   Actuator a = configured(ActuatorConfig{});
-  const Vec3 cmds[] = {Vec3(0.1, -0.2, 0.3), Vec3(-5.0, 7.0, 1e-9), Vec3(1e6, -1e6, 0.0)};
+  const Vec3 cmds[] = {Vec3(0.1, -0.2, 0.3), Vec3(-5.0, 7.0, 1e-9), Vec3(10.0, -10.0, 0.0)};
   int k = 0;
   for (int rep = 0; rep < 10; ++rep) {
     for (const Vec3& c : cmds) {
@@ -43,6 +45,7 @@ TEST(Actuator, DefaultIsIdeal) {
       ASSERT_EQ(a.lag_state(), c);
     }
   }
+  EXPECT_EQ(a.apply(t_of(k++), kDt, true, Vec3(1e6, -1e6, 0.0)), Vec3(10.0, -10.0, 0.0));
   EXPECT_FALSE(a.timed_out());
   EXPECT_EQ(a.timeouts(), 0u);
 }

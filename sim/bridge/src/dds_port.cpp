@@ -1,5 +1,8 @@
 #include "acs_sim/dds_port.hpp"
 
+#include "acs_sim/inprocess_port.hpp"
+#include "task/idl_convert.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -60,55 +63,18 @@ const char* kind_name(std::uint8_t k) {
   }
 }
 
-void put(const Vec3& v, double out[3]) {
-  out[0] = v.x();
-  out[1] = v.y();
-  out[2] = v.z();
-}
 
 }  // namespace
 
-acs_msg_SensorSample to_msg(const SensorSample& s) {
-  acs_msg_SensorSample m{};
-  m.sequence_number = s.sequence;
-  m.t_ns = s.t_ns;
-  put(s.omega_BI_B, m.omega_BI_B);
-  m.lambda_IB[0] = s.lambda_IB.w();
-  m.lambda_IB[1] = s.lambda_IB.x();
-  m.lambda_IB[2] = s.lambda_IB.y();
-  m.lambda_IB[3] = s.lambda_IB.z();
-  put(s.q_B, m.q_B);
-  put(s.r_G_m, m.r_G_m);
-  put(s.v_G_m_s, m.v_G_m_s);
-  m.flags = (s.omega_valid ? acs_msg_SENSOR_OMEGA_VALID : 0u) |
-            (s.attitude_valid ? acs_msg_SENSOR_ATTITUDE_VALID : 0u) |
-            (s.q_B_valid ? acs_msg_SENSOR_Q_B_VALID : 0u) |
-            (s.nav_valid ? acs_msg_SENSOR_NAV_VALID : 0u);
-  return m;
-}
+// The bridge's conversions are the shared ones: the simulator's sample <-> the bus message
+// (acs_sim/inprocess_port.hpp) and the bus message <-> the IDL type (task/idl_convert.hpp).
+acs_msg_SensorSample to_msg(const SensorSample& s) { return acs::task::to_idl(to_bus(s)); }
 
 acs::task::TaskHealth task_health(const acs_msg_ControllerHealth& h) {
-  acs::task::TaskHealth t{};
-#define ACS_SIM_HEALTH_FIELD(name, type, doc) t.name = static_cast<type>(h.name);
-  ACS_TASK_HEALTH_COUNTERS(ACS_SIM_HEALTH_FIELD)
-#undef ACS_SIM_HEALTH_FIELD
-  t.link_ok = h.link_ok;
-  return t;
+  return acs::task::from_idl(h).task;
 }
 
-void from_msg(const acs_msg_TorqueCommand& m, TorqueReply& r) {
-  r = TorqueReply{};
-  r.received = true;
-  r.sequence = m.sequence_number;
-  r.sample_sequence = m.sample_sequence;
-  r.torque_B_Nm = Vec3(m.torque_B_Nm[0], m.torque_B_Nm[1], m.torque_B_Nm[2]);
-  r.mode = m.mode;
-  r.status = m.status;
-  r.saturated = m.saturated;
-  r.qhat_valid = m.qhat_valid;
-  r.qhat_B = Vec3(m.qhat_B[0], m.qhat_B[1], m.qhat_B[2]);
-  r.time_to_go_s = m.time_to_go_s;
-}
+void from_msg(const acs_msg_TorqueCommand& m, TorqueReply& r) { from_bus(acs::task::from_idl(m), r); }
 
 bool DdsPort::prepare_security(const std::string& dir, DdsPortConfig& cfg, std::string* error) {
   using acs::task::SecurityStatus;
@@ -524,19 +490,7 @@ bool DdsPort::wait_for_ack(std::uint64_t counter, std::int64_t written_wall_ns, 
   return false;
 }
 
-bool DdsPort::command(const TimedCommand& cmd) {
-  acs_msg_ModeCommand m{};
-  switch (cmd.kind) {
-    case TimedCommand::Kind::kStandby: m.kind = acs_msg_MODE_STANDBY; break;
-    case TimedCommand::Kind::kStabilize: m.kind = acs_msg_MODE_STABILIZE; break;
-    case TimedCommand::Kind::kSafe: m.kind = acs_msg_MODE_SAFE; break;
-    case TimedCommand::Kind::kReorient: m.kind = acs_msg_MODE_REORIENT; break;
-  }
-  m.t1_s = cmd.t1_s;
-  put(cmd.q_B_t1, m.q_B_t1);
-  put(cmd.q_B_dot_t1, m.q_B_dot_t1);
-  return command_raw(m);
-}
+bool DdsPort::command(const TimedCommand& cmd) { return command_raw(acs::task::to_idl(to_bus(cmd))); }
 
 bool DdsPort::command_raw(acs_msg_ModeCommand m) {
   m.counter = ++command_counter_;
