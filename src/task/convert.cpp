@@ -2,35 +2,33 @@
 
 namespace acs::task {
 
+// Designated initializers build each member once (a default-constructed struct assigned
+// member by member would write everything twice: this runs every cycle).
 ControllerInputs to_inputs(const SensorSampleMsg& s) noexcept {
-  ControllerInputs in;
-  in.t_ns = s.t_ns;
-  in.omega_BI_B = s.omega_BI_B;
-  in.lambda_IB = s.lambda_IB;
-  in.q_B_meas = s.q_B;
-  in.r_G_m = s.r_G_m;
-  in.v_G_m_s = s.v_G_m_s;
-  in.omega_valid = (s.flags & kSensorOmegaValid) != 0;
-  in.attitude_valid = (s.flags & kSensorAttitudeValid) != 0;
-  in.q_B_valid = (s.flags & kSensorQBValid) != 0;
-  in.nav_valid = (s.flags & kSensorNavValid) != 0;
-  return in;
+  return ControllerInputs{.t_ns = s.t_ns,
+                          .omega_BI_B = s.omega_BI_B,
+                          .lambda_IB = s.lambda_IB,
+                          .q_B_meas = s.q_B,
+                          .r_G_m = s.r_G_m,
+                          .v_G_m_s = s.v_G_m_s,
+                          .omega_valid = (s.flags & kSensorOmegaValid) != 0,
+                          .attitude_valid = (s.flags & kSensorAttitudeValid) != 0,
+                          .q_B_valid = (s.flags & kSensorQBValid) != 0,
+                          .nav_valid = (s.flags & kSensorNavValid) != 0};
 }
 
 TorqueCommandMsg make_torque(const ControllerOutputs& out, std::uint64_t sequence,
                              const SensorSampleMsg& answered) noexcept {
-  TorqueCommandMsg cmd;
-  cmd.sequence = sequence;
-  cmd.sample_sequence = answered.sequence;
-  cmd.t_ns = answered.t_ns;
-  cmd.torque_B_Nm = out.torque_B_Nm;
-  cmd.mode = static_cast<std::uint8_t>(out.mode);
-  cmd.status = static_cast<std::uint8_t>(out.status);
-  cmd.saturated = out.saturated;
-  cmd.qhat_valid = out.plan_active;
-  cmd.qhat_B = out.qhat_B;
-  cmd.time_to_go_s = out.time_to_go_s;
-  return cmd;
+  return TorqueCommandMsg{.sequence = sequence,
+                          .sample_sequence = answered.sequence,
+                          .t_ns = answered.t_ns,
+                          .torque_B_Nm = out.torque_B_Nm,
+                          .mode = static_cast<std::uint8_t>(out.mode),
+                          .status = static_cast<std::uint8_t>(out.status),
+                          .saturated = out.saturated,
+                          .qhat_valid = out.plan_active,
+                          .qhat_B = out.qhat_B,
+                          .time_to_go_s = out.time_to_go_s};
 }
 
 Status apply_mode_command(Controller& c, const ModeCommandMsg& m) noexcept {

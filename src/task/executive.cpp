@@ -86,8 +86,10 @@ bool Executive::init(const TaskConfig& cfg, Bus& bus, Clock& clock) noexcept {
 
 void Executive::handle_commands(std::int64_t now) noexcept {
   const int n = bus_->take_commands(commands_, Bus::kMaxTake);
-  if (n > 0 && gate_.has_active() && !gate_.active_gone() &&
-      !bus_->writer_alive(gate_.active_writer())) {
+  if (n <= 0) {
+    return;  // the usual cycle: nothing more to do here
+  }
+  if (gate_.has_active() && !gate_.active_gone() && !bus_->writer_alive(gate_.active_writer())) {
     // The sensor stream has ended (its writer left the bus): judge these commands without
     // its clock (a new run's REORIENT is timed on the new run's clock, not the old one's).
     gate_.mark_active_gone();
@@ -110,9 +112,7 @@ void Executive::handle_commands(std::int64_t now) noexcept {
     }
   }
   health_.command_writers_seen = commands_gate_.writers_seen();
-  if (n > 0) {
-    publish_health();  // acknowledges each command's counter at once
-  }
+  publish_health();  // acknowledges each command's counter at once
 }
 
 void Executive::count_refusal(SampleVerdict v) noexcept {
