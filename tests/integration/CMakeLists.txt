@@ -63,3 +63,20 @@ target_compile_definitions(test_hostile_bus PRIVATE
   ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   ACS_TASK_EXE_DEFAULT="$<TARGET_FILE:acs_task>" HOSTILE_WRITER_EXE="$<TARGET_FILE:hostile_writer>")
 add_dependencies(test_hostile_bus acs_task hostile_writer)
+
+# acs_task's command line (issue 12 defect 13): --domain takes decimal digits only, within
+# 0..230 (the domains the security permissions grant); anything else is exit 2 with the
+# reason. --check-config: no DDS entity is created.
+set(_acs_bad_domains " 5" "+5" "231" "0x5" "-1" "5 " "")
+list(LENGTH _acs_bad_domains _n)
+math(EXPR _last "${_n} - 1")
+foreach(i RANGE ${_last})
+  list(GET _acs_bad_domains ${i} _d)
+  add_test(NAME AcsTaskCli.DomainRefused_${i}
+    COMMAND sh -c "out=$(\"$0\" --config \"$1\" --domain \"$2\" --check-config 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q \"expected an integer 0..230, got '$2'\""
+            $<TARGET_FILE:acs_task> ${PROJECT_SOURCE_DIR}/config/acs.toml "${_d}")
+  set_tests_properties(AcsTaskCli.DomainRefused_${i} PROPERTIES LABELS unit)
+endforeach()
+add_test(NAME AcsTaskCli.DomainAccepted
+  COMMAND $<TARGET_FILE:acs_task> --config ${PROJECT_SOURCE_DIR}/config/acs.toml --domain 230 --check-config)
+set_tests_properties(AcsTaskCli.DomainAccepted PROPERTIES LABELS unit)
