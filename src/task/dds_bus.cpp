@@ -52,6 +52,9 @@ std::int64_t DdsBus::wall_time_ns() noexcept { return dds_time(); }
 
 std::uint32_t DdsBus::sample_writers_alive() noexcept { return io_->peers_alive(); }
 
-std::uint64_t DdsBus::refused_by_pin() noexcept { return io_->refused_samples(); }
+// ModeCommands and SensorSamples that the secure profile's pins refused.
+std::uint64_t DdsBus::refused_by_pin() noexcept {
+  return io_->refused_samples() + io_->sample_refused_samples();
+}
 
 }  // namespace acs::task

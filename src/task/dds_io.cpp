@@ -52,56 +52,86 @@ void DdsIo::on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t st
   self->alive_.store(status.alive_count);
 }
 
+void DdsIo::Pin::reset() noexcept {
+  enabled = false;
+  reader = 0;
+  topic = "";
+  pending.store(false);
+  refused_samples.store(0);
+  refused_writers.store(0);
+  allowed_writers.store(0);
+  for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
+    handles[i].store(0);
+    verdicts[i].store(kUnknown);
+  }
+}
+
+DdsIo::Pin* DdsIo::pin_of(dds_entity_t reader) noexcept {
+  for (Pin& p : pins_) {
+    if (p.enabled && p.reader == reader) {
+      return &p;
+    }
+  }
+  return nullptr;
+}
+
 void DdsIo::on_pinned_matched(dds_entity_t reader, const dds_subscription_matched_status_t status,
                               void* arg) {
   auto* self = static_cast<DdsIo*>(arg);
-  if (status.current_count_change > 0 && status.last_publication_handle != 0 &&
-      self->classify(reader, status.last_publication_handle) == kUnknown) {
-    self->pin_pending_.store(true);  // classified later by the taking thread
+  Pin* pin = self->pin_of(reader);
+  if (pin != nullptr && status.current_count_change > 0 && status.last_publication_handle != 0 &&
+      classify(*pin, status.last_publication_handle) == kUnknown) {
+    pin->pending.store(true);  // classified later by the taking thread
   }
 }
 
 // On Cyclone's receive thread, before the sample enters the history: cached verdicts only.
 bool DdsIo::pin_filter(const dds_sample_info_t* info, void* arg) {
-  auto* self = static_cast<DdsIo*>(arg);
+  auto* pin = static_cast<Pin*>(arg);
   const dds_instance_handle_t writer = info->publication_handle;
   for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
-    if (self->pin_handles_[i].load(std::memory_order_acquire) == writer) {
-      const std::uint8_t v = self->pin_verdicts_[i].load(std::memory_order_acquire);
+    if (pin->handles[i].load(std::memory_order_acquire) == writer) {
+      const std::uint8_t v = pin->verdicts[i].load(std::memory_order_acquire);
       if (v == kAllowed) {
         return true;
       }
       if (v == kRefused) {
-        self->refused_samples_.fetch_add(1, std::memory_order_relaxed);
+        pin->refused_samples.fetch_add(1, std::memory_order_relaxed);
         return false;
       }
     }
   }
-  self->pin_pending_.store(true);  // not classified yet: refused (fail closed), counted
-  self->refused_samples_.fetch_add(1, std::memory_order_relaxed);
+  pin->pending.store(true);  // not classified yet: refused (fail closed), counted
+  pin->refused_samples.fetch_add(1, std::memory_order_relaxed);
   return false;
 }
 
-void DdsIo::resolve_pins() noexcept {
-  if (!pin_enabled_ || pinned_reader_ <= 0 || !pin_pending_.load(std::memory_order_relaxed) ||
-      !pin_pending_.exchange(false)) {
+void DdsIo::resolve(Pin& pin) noexcept {
+  if (!pin.enabled || pin.reader <= 0 || !pin.pending.load(std::memory_order_relaxed) ||
+      !pin.pending.exchange(false)) {
     return;
   }
   dds_instance_handle_t handles[kMaxPinnedWriters];
-  const dds_return_t n = dds_get_matched_publications(pinned_reader_, handles, kMaxPinnedWriters);
+  const dds_return_t n = dds_get_matched_publications(pin.reader, handles, kMaxPinnedWriters);
   for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(kMaxPinnedWriters); ++i) {
-    if (classify(pinned_reader_, handles[i]) == kUnknown) {
-      pin_pending_.store(true);
+    if (classify(pin, handles[i]) == kUnknown) {
+      pin.pending.store(true);
     }
   }
 }
 
-std::uint8_t DdsIo::classify(dds_entity_t reader, dds_instance_handle_t writer) noexcept {
+void DdsIo::resolve_pins() noexcept {
+  for (Pin& p : pins_) {
+    resolve(p);
+  }
+}
+
+std::uint8_t DdsIo::classify(Pin& pin, dds_instance_handle_t writer) noexcept {
   std::uint32_t free_slot = kMaxPinnedWriters;
   for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
-    const dds_instance_handle_t h = pin_handles_[i].load(std::memory_order_acquire);
+    const dds_instance_handle_t h = pin.handles[i].load(std::memory_order_acquire);
     if (h == writer) {
-      const std::uint8_t v = pin_verdicts_[i].load(std::memory_order_acquire);
+      const std::uint8_t v = pin.verdicts[i].load(std::memory_order_acquire);
       if (v != kUnknown) {
         return v;
       }
@@ -109,11 +139,11 @@ std::uint8_t DdsIo::classify(dds_entity_t reader, dds_instance_handle_t writer) 
       free_slot = i;
     }
   }
-  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(pin.reader, writer);
   if (ep == nullptr) {
     return kUnknown;  // not (or no longer) matched: refused by the caller, not cached
   }
-  const bool allowed = std::memcmp(ep->key.v, pin_prefix_, sizeof pin_prefix_) == 0;
+  const bool allowed = std::memcmp(ep->key.v, pin.prefix, sizeof pin.prefix) == 0;
   char got[33];
   for (int i = 0; i < 16; ++i) {
     std::snprintf(got + 2 * i, 3, "%02x", ep->key.v[i]);
@@ -124,23 +154,23 @@ std::uint8_t DdsIo::classify(dds_entity_t reader, dds_instance_handle_t writer) 
   bool counted = false;
   for (std::uint32_t i = free_slot; i < kMaxPinnedWriters && !counted; ++i) {
     dds_instance_handle_t expected = 0;
-    if (pin_handles_[i].compare_exchange_strong(expected, writer, std::memory_order_acq_rel)) {
-      pin_verdicts_[i].store(verdict, std::memory_order_release);
+    if (pin.handles[i].compare_exchange_strong(expected, writer, std::memory_order_acq_rel)) {
+      pin.verdicts[i].store(verdict, std::memory_order_release);
       counted = true;
     } else if (expected == writer) {
       return verdict;  // the other thread cached (and reported) it
     }
   }
   if (allowed) {
-    allowed_writers_.fetch_add(1);
+    pin.allowed_writers.fetch_add(1);
   } else {
-    refused_writers_.fetch_add(1);
+    pin.refused_writers.fetch_add(1);
     char want[13];
-    format_prefix(pin_prefix_, want);
+    format_prefix(pin.prefix, want);
     std::fprintf(stderr,
                  "DDS Security: %s: refused writer %s (participant GUID prefix %.12s...): not the "
                  "pinned %s (%s...); its samples are counted and dropped\n",
-                 pinned_topic_, got, got, pin_label_, want);
+                 pin.topic, got, got, pin.label, want);
   }
   return verdict;
 }
@@ -150,11 +180,23 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
   close();
   role_ = role;
   secure_ = security != nullptr && security->enabled;
-  pin_enabled_ = secure_ && security->pin_enabled && role != Role::kOperator;
-  if (pin_enabled_) {
-    std::memcpy(pin_prefix_, security->pin_prefix, sizeof pin_prefix_);
-    std::snprintf(pin_label_, sizeof pin_label_, "%s", security->pin_label);
-    pinned_topic_ = role == Role::kPlant ? "acs_TorqueCommand" : "acs_ModeCommand";
+  for (Pin& p : pins_) {
+    p.reset();
+    p.io = this;
+  }
+  Pin& cmd_pin = pins_[kCommandPin];
+  cmd_pin.enabled = secure_ && security->pin_enabled && role != Role::kOperator;
+  if (cmd_pin.enabled) {
+    std::memcpy(cmd_pin.prefix, security->pin_prefix, sizeof cmd_pin.prefix);
+    std::snprintf(cmd_pin.label, sizeof cmd_pin.label, "%s", security->pin_label);
+    cmd_pin.topic = role == Role::kPlant ? "acs_TorqueCommand" : "acs_ModeCommand";
+  }
+  Pin& sample_pin = pins_[kSamplePin];
+  sample_pin.enabled = secure_ && security->sample_pin_enabled && role == Role::kController;
+  if (sample_pin.enabled) {
+    std::memcpy(sample_pin.prefix, security->sample_pin_prefix, sizeof sample_pin.prefix);
+    std::snprintf(sample_pin.label, sizeof sample_pin.label, "%s", security->sample_pin_label);
+    sample_pin.topic = "acs_SensorSample";
   }
   auto fail = [&](const char* what, dds_return_t rc) {
     std::snprintf(err, err_size, "DDS: %s failed: %s", what, dds_strretcode(rc));
@@ -233,12 +275,18 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
       continue;
     }
     t.topic = dds_create_topic(participant_, t.desc, t.name, t.q, nullptr);
-    if (t.topic > 0 && pin_enabled_ && std::strcmp(t.name, pinned_topic_) == 0) {
+    Pin* topic_pin = nullptr;
+    for (Pin& p : pins_) {
+      if (p.enabled && std::strcmp(t.name, p.topic) == 0) {
+        topic_pin = &p;
+      }
+    }
+    if (t.topic > 0 && topic_pin != nullptr) {
       // The pin, before the reader exists (the filter applies to this topic entity's readers).
       dds_topic_filter filter{};
       filter.mode = DDS_TOPIC_FILTER_SAMPLEINFO_ARG;
       filter.f.sampleinfo_arg = &DdsIo::pin_filter;
-      filter.arg = this;
+      filter.arg = topic_pin;
       const dds_return_t frc = dds_set_topic_filter_extended(t.topic, &filter);
       if (frc < 0) {
         dds_delete_qos(qos);
@@ -262,32 +310,37 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
   // later dds_set_listener.
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_liveliness_changed(listener, &DdsIo::on_liveliness);
+  // The pinned readers' listener: matched writers are classified at first contact (and, for
+  // a pinned primary input, liveliness as on the plain bus). One listener, this DdsIo as its
+  // argument: the callback finds the pin by its reader.
   dds_listener_t* pinned_listener = dds_create_listener(this);
-  if (pin_enabled_) {
-    dds_lset_subscription_matched(pinned_listener, &DdsIo::on_pinned_matched);
-  }
+  dds_lset_subscription_matched(pinned_listener, &DdsIo::on_pinned_matched);
+  dds_lset_liveliness_changed(pinned_listener, &DdsIo::on_liveliness);
+  dds_listener_t* pinned_command_listener = dds_create_listener(this);
+  dds_lset_subscription_matched(pinned_command_listener, &DdsIo::on_pinned_matched);
+  const bool cmd_pinned = pins_[kCommandPin].enabled;
+  const bool sample_pinned = pins_[kSamplePin].enabled;
   dds_entity_t primary = 0;
   if (role == Role::kController) {
-    sample_reader_ = dds_create_reader(participant_, t_sample, qos, listener);
+    sample_reader_ = dds_create_reader(participant_, t_sample, qos,
+                                       sample_pinned ? pinned_listener : listener);
+    pins_[kSamplePin].reader = sample_pinned ? sample_reader_ : 0;
     mode_reader_ = dds_create_reader(participant_, t_mode, qos_deep,
-                                     pin_enabled_ ? pinned_listener : nullptr);
+                                     cmd_pinned ? pinned_command_listener : nullptr);
     torque_writer_ = dds_create_writer(participant_, t_torque, qos, nullptr);
     health_writer_ = dds_create_writer(participant_, t_health, qos_deep, nullptr);
     primary = sample_reader_;
-    pinned_reader_ = pin_enabled_ ? mode_reader_ : 0;
+    pins_[kCommandPin].reader = cmd_pinned ? mode_reader_ : 0;
   } else if (role == Role::kPlant) {
-    if (pin_enabled_) {
-      dds_lset_liveliness_changed(pinned_listener, &DdsIo::on_liveliness);
-    }
     torque_reader_ = dds_create_reader(participant_, t_torque, qos,
-                                       pin_enabled_ ? pinned_listener : listener);
+                                       cmd_pinned ? pinned_listener : listener);
     health_reader_ = dds_create_reader(participant_, t_health, qos_deep, nullptr);
     sample_writer_ = dds_create_writer(participant_, t_sample, qos, nullptr);
     if (use_mode) {
       mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
     }
     primary = torque_reader_;
-    pinned_reader_ = pin_enabled_ ? torque_reader_ : 0;
+    pins_[kCommandPin].reader = cmd_pinned ? torque_reader_ : 0;
   } else {
     health_reader_ = dds_create_reader(participant_, t_health, qos_deep, nullptr);
     mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
@@ -295,6 +348,7 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
   }
   dds_delete_listener(listener);
   dds_delete_listener(pinned_listener);
+  dds_delete_listener(pinned_command_listener);
   dds_delete_qos(qos);
   dds_delete_qos(qos_deep);
   const dds_entity_t ents[] = {sample_reader_, mode_reader_, torque_writer_, health_writer_,
@@ -333,14 +387,11 @@ void DdsIo::close() noexcept {
   sample_reader_ = sample_writer_ = second_sample_writer_ = torque_reader_ = torque_writer_ = 0;
   mode_reader_ = mode_writer_ = health_reader_ = health_writer_ = 0;
   waitset_ = primary_condition_ = command_condition_ = 0;
-  pinned_reader_ = 0;
-  pin_pending_.store(false);
-  alive_.store(0);
-  allowed_writers_.store(0);
-  for (std::uint32_t i = 0; i < kMaxPinnedWriters; ++i) {
-    pin_handles_[i].store(0);
-    pin_verdicts_[i].store(kUnknown);
+  for (Pin& p : pins_) {
+    p.reader = 0;
+    p.pending.store(false);
   }
+  alive_.store(0);
 }
 
 template <typename T>
@@ -358,8 +409,8 @@ int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info) 
   if (n < 0) {
     return -1;
   }
-  if (reader == pinned_reader_) {
-    resolve_pins();  // only when a writer is waiting for its verdict
+  if (Pin* pin = pin_of(reader)) {
+    resolve(*pin);  // only when a writer is waiting for its verdict
   }
   const std::int64_t now = info != nullptr ? dds_time() : 0;
   // Compact: keep only valid data (a dispose or unregister carries none), oldest first.

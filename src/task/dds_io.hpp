@@ -109,12 +109,17 @@ class DdsIo {
   // The source timestamp (wall clock, ns) of the last sample returned by a take.
   std::int64_t last_source_time_ns() const noexcept { return last_source_ns_; }
 
-  // Writer pin (secure profile): samples and writers of the pinned input refused so far.
-  std::uint64_t refused_samples() const noexcept { return refused_samples_.load(); }
-  std::uint32_t refused_writers() const noexcept { return refused_writers_.load(); }
-  std::uint32_t allowed_writers() const noexcept { return allowed_writers_.load(); }
-  bool pinned() const noexcept { return pin_enabled_; }
-  // Classifies matched writers of the pinned input not classified yet (first contact only).
+  // Writer pins (secure profile): samples and writers of the pinned command input (plant:
+  // TorqueCommand; controller: ModeCommand) refused so far.
+  std::uint64_t refused_samples() const noexcept { return pins_[kCommandPin].refused_samples.load(); }
+  std::uint32_t refused_writers() const noexcept { return pins_[kCommandPin].refused_writers.load(); }
+  std::uint32_t allowed_writers() const noexcept { return pins_[kCommandPin].allowed_writers.load(); }
+  bool pinned() const noexcept { return pins_[kCommandPin].enabled; }
+  // The controller's second pin: SensorSample only from the actuator's participant.
+  std::uint64_t sample_refused_samples() const noexcept { return pins_[kSamplePin].refused_samples.load(); }
+  std::uint32_t sample_refused_writers() const noexcept { return pins_[kSamplePin].refused_writers.load(); }
+  bool sample_pinned() const noexcept { return pins_[kSamplePin].enabled; }
+  // Classifies matched writers of the pinned inputs not classified yet (first contact only).
   void resolve_pins() noexcept;
 
  private:
@@ -126,9 +131,31 @@ class DdsIo {
                             void* arg);
   static void on_pinned_matched(dds_entity_t reader, const dds_subscription_matched_status_t status,
                                 void* arg);
+  // One writer pin: the participant GUID prefix its input accepts, the verdicts cached per
+  // writer (a filter on Cyclone's receive thread reads them), and its counts.
+  struct Pin {
+    DdsIo* io = nullptr;
+    bool enabled = false;
+    std::uint8_t prefix[6] = {};
+    char label[64] = {};
+    const char* topic = "";
+    dds_entity_t reader = 0;
+    std::atomic<bool> pending{false};
+    std::atomic<dds_instance_handle_t> handles[kMaxPinnedWriters] = {};
+    std::atomic<std::uint8_t> verdicts[kMaxPinnedWriters] = {};
+    std::atomic<std::uint64_t> refused_samples{0};
+    std::atomic<std::uint32_t> refused_writers{0};
+    std::atomic<std::uint32_t> allowed_writers{0};
+    void reset() noexcept;
+  };
+  static constexpr int kCommandPin = 0;
+  static constexpr int kSamplePin = 1;
+
   static bool pin_filter(const dds_sample_info_t* info, void* arg);
-  // The verdict on a matched writer of the pinned reader (cached; looked up when unknown).
-  std::uint8_t classify(dds_entity_t reader, dds_instance_handle_t writer) noexcept;
+  // The verdict on a matched writer of a pinned reader (cached; looked up when unknown).
+  static std::uint8_t classify(Pin& pin, dds_instance_handle_t writer) noexcept;
+  static void resolve(Pin& pin) noexcept;
+  Pin* pin_of(dds_entity_t reader) noexcept;
 
   Role role_ = Role::kController;
   bool secure_ = false;
@@ -146,17 +173,7 @@ class DdsIo {
   void* ptrs_[kMaxTake] = {};
 
   // Writer pin.
-  bool pin_enabled_ = false;
-  std::uint8_t pin_prefix_[6] = {};
-  char pin_label_[64] = {};
-  const char* pinned_topic_ = "";
-  dds_entity_t pinned_reader_ = 0;
-  std::atomic<bool> pin_pending_{false};
-  std::atomic<dds_instance_handle_t> pin_handles_[kMaxPinnedWriters] = {};
-  std::atomic<std::uint8_t> pin_verdicts_[kMaxPinnedWriters] = {};
-  std::atomic<std::uint64_t> refused_samples_{0};
-  std::atomic<std::uint32_t> refused_writers_{0};
-  std::atomic<std::uint32_t> allowed_writers_{0};
+  Pin pins_[2] = {};
 };
 
 }  // namespace acs::task

@@ -34,7 +34,8 @@ void usage(std::FILE* f) {
                "                   (docs/config-reference.md) and exit\n"
                "  --security DIR   DDS Security profile: identity DIR/controller, CAs and\n"
                "                   governance in DIR, ModeCommands accepted only from the\n"
-               "                   participant of DIR/operator/cert.pem (README \"DDS Security\")\n"
+               "                   participant of DIR/operator/cert.pem, SensorSamples only\n"
+               "                   from DIR/actuator/cert.pem (README \"DDS Security\")\n"
                "  --alloc-probe-warmup N  (tests) count heap allocations on the control\n"
                "                   thread after N cycles; needs a probe build\n"
                "Environment: CYCLONEDDS_URI selects the DDS configuration.\n");
@@ -135,6 +136,12 @@ int main(int argc, char** argv) {
     if (st == acs::task::SecurityStatus::kOk) {
       st = acs::task::pin_writer_certificate(security, op_cert, "operator", sec_err, sizeof sec_err);
     }
+    char act_cert[acs::task::SecurityProfile::kPathCapacity];
+    std::snprintf(act_cert, sizeof act_cert, "%s/actuator/cert.pem", security_dir);
+    if (st == acs::task::SecurityStatus::kOk) {
+      st = acs::task::pin_sample_writer_certificate(security, act_cert, "actuator", sec_err,
+                                                    sizeof sec_err);
+    }
     if (st != acs::task::SecurityStatus::kOk) {
       std::fprintf(stderr, "acs_task: secure profile (--security %s): %s [%s]\n", security_dir,
                    sec_err, acs::task::to_string(st));
@@ -142,12 +149,14 @@ int main(int argc, char** argv) {
     }
     char own[13];
     char pin[13];
+    char sample_pin[13];
     acs::task::format_prefix(security.own_prefix, own);
     acs::task::format_prefix(security.pin_prefix, pin);
+    acs::task::format_prefix(security.sample_pin_prefix, sample_pin);
     std::fprintf(stderr,
                  "acs_task: secure profile: identity %s (GUID prefix %s...), ModeCommand only from "
-                 "the operator (%s...)\n",
-                 security.identity_cert, own, pin);
+                 "the operator (%s...), SensorSample only from the actuator (%s...)\n",
+                 security.identity_cert, own, pin, sample_pin);
   }
   if (check_only) {
     std::printf("acs_task: %s: configuration valid (rate %g Hz, guidance %s, mode %s)\n",
@@ -213,6 +222,11 @@ int main(int argc, char** argv) {
   if (io.pinned()) {
     std::fprintf(stderr, " refused_by_pin=%llu refused_writers=%u",
                  static_cast<unsigned long long>(io.refused_samples()), io.refused_writers());
+  }
+  if (io.sample_pinned()) {
+    std::fprintf(stderr, " samples_refused_by_pin=%llu sample_writers_refused=%u",
+                 static_cast<unsigned long long>(io.sample_refused_samples()),
+                 io.sample_refused_writers());
   }
   std::fprintf(stderr, "\n");
   io.close();

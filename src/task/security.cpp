@@ -425,8 +425,11 @@ SecurityStatus check_security_profile(SecurityProfile& p, char* err, std::size_t
   return derive_guid_prefix(p.identity_cert, p.own_prefix, err, n);
 }
 
-SecurityStatus pin_writer_certificate(SecurityProfile& p, const char* cert_path, const char* label,
-                                      char* err, std::size_t n) noexcept {
+namespace {
+// A pinned peer's certificate (present, PEM, within its validity, issued by the profile's
+// identity CA) → the GUID prefix its participant must carry.
+SecurityStatus pinned_prefix(const SecurityProfile& p, const char* cert_path, std::uint8_t out[6],
+                             char* err, std::size_t n) noexcept {
   X509Ptr cert;
   SecurityStatus s = load_cert(cert_path, cert, err, n);
   if (s != SecurityStatus::kOk) {
@@ -436,12 +439,29 @@ SecurityStatus pin_writer_certificate(SecurityProfile& p, const char* cert_path,
   if (s != SecurityStatus::kOk) {
     return s;
   }
-  s = derive_guid_prefix(cert_path, p.pin_prefix, err, n);
+  return derive_guid_prefix(cert_path, out, err, n);
+}
+}  // namespace
+
+SecurityStatus pin_writer_certificate(SecurityProfile& p, const char* cert_path, const char* label,
+                                      char* err, std::size_t n) noexcept {
+  const SecurityStatus s = pinned_prefix(p, cert_path, p.pin_prefix, err, n);
   if (s != SecurityStatus::kOk) {
     return s;
   }
   p.pin_enabled = true;
   std::snprintf(p.pin_label, sizeof p.pin_label, "%s", label);
+  return SecurityStatus::kOk;
+}
+
+SecurityStatus pin_sample_writer_certificate(SecurityProfile& p, const char* cert_path,
+                                             const char* label, char* err, std::size_t n) noexcept {
+  const SecurityStatus s = pinned_prefix(p, cert_path, p.sample_pin_prefix, err, n);
+  if (s != SecurityStatus::kOk) {
+    return s;
+  }
+  p.sample_pin_enabled = true;
+  std::snprintf(p.sample_pin_label, sizeof p.sample_pin_label, "%s", label);
   return SecurityStatus::kOk;
 }
 
@@ -462,6 +482,10 @@ SecurityStatus check_security_profile(SecurityProfile&, char* err, std::size_t n
 }
 SecurityStatus pin_writer_certificate(SecurityProfile&, const char*, const char*, char* err,
                                       std::size_t n) noexcept {
+  return no_support(err, n);
+}
+SecurityStatus pin_sample_writer_certificate(SecurityProfile&, const char*, const char*, char* err,
+                                             std::size_t n) noexcept {
   return no_support(err, n);
 }
 

@@ -50,6 +50,10 @@ struct SecurityProfile {
   bool pin_enabled = false;
   std::uint8_t pin_prefix[6] = {};
   char pin_label[64] = {};
+  // Controller role: the SensorSample input pinned the same way (to the actuator's participant).
+  bool sample_pin_enabled = false;
+  std::uint8_t sample_pin_prefix[6] = {};
+  char sample_pin_label[64] = {};
   // Bytes 0..5 of this participant's own GUID prefix, derived from its certificate: after
   // creating the participant DdsIo checks that Cyclone really runs with this identity.
   std::uint8_t own_prefix[6] = {};
@@ -70,6 +74,10 @@ SecurityStatus check_security_profile(SecurityProfile& p, char* err, std::size_t
 // certificate within its validity, issued by the profile's identity CA).
 SecurityStatus pin_writer_certificate(SecurityProfile& p, const char* cert_path, const char* label,
                                       char* err, std::size_t err_size) noexcept;
+// The same for the controller's SensorSample input.
+SecurityStatus pin_sample_writer_certificate(SecurityProfile& p, const char* cert_path,
+                                             const char* label, char* err,
+                                             std::size_t err_size) noexcept;
 
 // Bytes 0..5 of the participant GUID prefix that DDS Security 1.1 §9.3.3 derives from a
 // certificate: bit 47 set, then the first 47 bits of SHA-256 of the DER subject name.

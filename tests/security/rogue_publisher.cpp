@@ -4,7 +4,7 @@
 // marker torque (racing the real controller), and otherwise sprays TorqueCommands for
 // consecutive sample sequence numbers.
 //
-//   rogue_publisher --domain N --seconds S [--marker X] [--mode-commands]
+//   rogue_publisher --domain N --seconds S [--marker X] [--mode-commands] [--sensor-samples]
 //                   [--identity-ca F --cert F --key F --permissions-ca F --governance F --permissions F]
 //   rogue_publisher --domain N --probe-prefix CERT     (security from CYCLONEDDS_URI only:
 //                   prints the participant's GUID prefix; exit 0 if it is the one derived
@@ -12,7 +12,9 @@
 //
 // Prints, one per line: "rogue: torque_writer ok" or "rogue: torque_writer refused: <why>"
 // (then exit 3), "rogue: wrote N", "rogue: readers_matched_max M", "rogue: samples_read K",
-// "rogue: mode_commands_written C" at the end (--seconds, SIGINT or SIGTERM). Test code.
+// "rogue: mode_commands_written C", "rogue: sensor_samples_written K" at the end (--seconds,
+// SIGINT or SIGTERM). --sensor-samples: every 50 ms a well-formed SensorSample with a
+// sequence and time far ahead of the real ones (a sensor impostor). Test code.
 #include <signal.h>
 #include <time.h>
 
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
   double seconds = 10.0;
   double marker = 0.012345678901;
   bool mode_commands = false;
+  bool sensor_samples = false;
   std::string ica, cert, key, pca, gov, perm, probe;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
     else if (a == "--seconds") seconds = std::atof(next().c_str());
     else if (a == "--marker") marker = std::atof(next().c_str());
     else if (a == "--mode-commands") mode_commands = true;
+    else if (a == "--sensor-samples") sensor_samples = true;
     else if (a == "--identity-ca") ica = next();
     else if (a == "--cert") cert = next();
     else if (a == "--key") key = next();
@@ -154,6 +158,11 @@ int main(int argc, char** argv) {
     w_mode = t_mode < 0 ? t_mode : dds_create_writer(pp, t_mode, qos_deep, nullptr);
     std::printf("rogue: mode_writer %s\n", w_mode < 0 ? dds_strretcode(w_mode) : "ok");
   }
+  dds_entity_t w_sample = -1;
+  if (sensor_samples && t_sample > 0) {
+    w_sample = dds_create_writer(pp, t_sample, qos, nullptr);
+    std::printf("rogue: sample_writer %s\n", w_sample < 0 ? dds_strretcode(w_sample) : "ok");
+  }
   dds_delete_qos(qos);
   dds_delete_qos(qos_deep);
   std::fflush(stdout);
@@ -161,7 +170,8 @@ int main(int argc, char** argv) {
   acs_msg_TorqueCommand cmd{};
   cmd.torque_B_Nm[0] = cmd.torque_B_Nm[1] = cmd.torque_B_Nm[2] = marker;
   cmd.mode = 1;
-  std::uint64_t written = 0, read = 0, modes = 0, spray = 0;
+  std::uint64_t written = 0, read = 0, modes = 0, spray = 0, fakes = 0;
+  std::int64_t next_fake = 0;
   std::uint32_t matched_max = 0;
   const std::int64_t end = mono_ns() + static_cast<std::int64_t>(seconds * 1e9);
   std::int64_t next_mode = 0;
@@ -198,6 +208,19 @@ int main(int argc, char** argv) {
       ++modes;
       next_mode = mono_ns() + 50'000'000LL;
     }
+    if (w_sample > 0 && mono_ns() >= next_fake) {
+      acs_msg_SensorSample f{};
+      f.sequence_number = ~0ULL - fakes;                 // far ahead of the real sensor's
+      f.t_ns = 9'000'000'000'000'000'000LL + static_cast<long long>(fakes);
+      f.lambda_IB[0] = 1.0;
+      f.q_B[2] = 1.0;
+      f.r_G_m[0] = 7.0e6;
+      f.v_G_m_s[1] = 7.5e3;
+      f.flags = 15;                                      // every validity bit
+      dds_write(w_sample, &f);
+      ++fakes;
+      next_fake = mono_ns() + 50'000'000LL;
+    }
     dds_publication_matched_status_t st;
     if (dds_get_publication_matched_status(w_torque, &st) == DDS_RETCODE_OK && st.current_count > matched_max) {
       matched_max = st.current_count;
@@ -206,9 +229,10 @@ int main(int argc, char** argv) {
     nanosleep(&pause, nullptr);
   }
   std::printf("rogue: wrote %llu\nrogue: readers_matched_max %u\nrogue: samples_read %llu\n"
-              "rogue: mode_commands_written %llu\n",
+              "rogue: mode_commands_written %llu\nrogue: sensor_samples_written %llu\n",
               static_cast<unsigned long long>(written), matched_max,
-              static_cast<unsigned long long>(read), static_cast<unsigned long long>(modes));
+              static_cast<unsigned long long>(read), static_cast<unsigned long long>(modes),
+              static_cast<unsigned long long>(fakes));
   dds_delete(pp);
   return 0;
 }

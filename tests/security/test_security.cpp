@@ -352,7 +352,9 @@ TEST(SecurityRogue, PermissionsFromAnotherCaAreKeptOut) {
 // read the samples, so it answers each one at once): the middleware lets it in; the pins in
 // the simulator and the task refuse every sample, and both count them.
 TEST(SecurityRogue, PermittedWriterThatIsNotTheControllerIsRefusedByThePin) {
-  const RogueRun r = run_with_rogue("security_rogue_impostor", 18, true, true, real_trust("impostor"));
+  std::vector<std::string> rogue_args = real_trust("impostor");
+  rogue_args.push_back("--sensor-samples");  // also a sensor impostor (issue 12: the sample pin)
+  const RogueRun r = run_with_rogue("security_rogue_impostor", 18, true, true, rogue_args);
   ASSERT_EQ(r.sim_code, 0) << r.sim_log;
   EXPECT_EQ(rogue_value(r.rogue_log, "torque_writer"), "ok") << r.rogue_log;
   EXPECT_GE(std::atoi(rogue_value(r.rogue_log, "readers_matched_max").c_str()), 1)
@@ -378,6 +380,15 @@ TEST(SecurityRogue, PermittedWriterThatIsNotTheControllerIsRefusedByThePin) {
   const auto pin_at = r.task_log.find("refused_by_pin=");
   ASSERT_NE(pin_at, std::string::npos) << r.task_log;
   EXPECT_GT(std::atoll(r.task_log.c_str() + pin_at + 15), 0) << r.task_log;
+  // Its SensorSamples (sequence and time far ahead, every validity bit) are refused by the
+  // task's sample pin before its history: the flight above was not disturbed by them.
+  EXPECT_EQ(rogue_value(r.rogue_log, "sample_writer"), "ok") << r.rogue_log;
+  EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "sensor_samples_written").c_str()), 10) << r.rogue_log;
+  const auto sample_pin_at = r.task_log.find("samples_refused_by_pin=");
+  ASSERT_NE(sample_pin_at, std::string::npos) << r.task_log;
+  EXPECT_GT(std::atoll(r.task_log.c_str() + sample_pin_at + 23), 0) << r.task_log;
+  EXPECT_EQ(dds["task"]["samples_other_writer"], 0) << "refused before the executive";
+  EXPECT_EQ(dds["task"]["sequence_jumps"], 0);
   std::printf("impostor: %llu torque commands refused by the simulator's pin, %llu mode "
               "commands by the task's\n",
               static_cast<unsigned long long>(dds["security"]["torques_refused_sender"].get<std::uint64_t>()),
