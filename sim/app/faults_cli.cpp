@@ -47,6 +47,10 @@ void add_fault_options(CLI::App& app, FaultConfig& cfg) {
                  "Probability per step that a second sensor writer publishes a copy of the sample "
                  "before it (the task must keep using the first writer)")
       ->group(g)->check(prob)->type_name("P");
+  app.add_option("--fault-second-controller", cfg.second_controller_rate,
+                 "Probability per step that a second TorqueCommand writer answers the sample with a "
+                 "marker torque (the simulator must refuse and count it; plain bus only)")
+      ->group(g)->check(prob)->type_name("P");
   app.add_option("--fault-outage-at", cfg.outage_at_s,
                  "Simulated time (s) at which the simulator stops sending for --fault-outage wall seconds")
       ->group(g)->check(CLI::Range(0.0, acs::sim::kMaxDurationS))->type_name("S");
@@ -70,6 +74,7 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
       {"outages", c.outages},
       {"glitches", c.glitches},
       {"second_writer_samples", c.second_writer_samples},
+      {"second_controller_torques", c.second_controller_torques},
       {"samples_written", c.samples_written},
       {"steps_without_torque", c.steps_without_torque},
       {"replies_missing_unexpected", c.replies_missing_unexpected},
@@ -82,6 +87,7 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
       {"link_losses", c.expect_link_losses},
       {"sequence_jumps", c.expect_sequence_jumps},
       {"samples_other_writer", c.expect_other_writer},
+      {"simulator_torques_other_writer", c.second_controller_torques},
   };
   json j = {{"injected", inj}, {"expected_task_counts", exp}};
   if (task != nullptr) {
@@ -93,10 +99,12 @@ nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task
         {"link_losses", task->link_losses},
         {"sequence_jumps", task->sequence_jumps},
         {"samples_other_writer", task->samples_other_writer},
+        {"simulator_torques_other_writer", task->sim_torques_other_writer},
     };
     j["counts_match"] = task->samples_received == c.expect_received &&
                         task->sequence_jumps == c.expect_sequence_jumps &&
                         task->samples_other_writer == c.expect_other_writer &&
+                        task->sim_torques_other_writer == c.second_controller_torques &&
                         task->samples_rejected == c.expect_rejected &&
                         task->samples_out_of_order == c.expect_out_of_order &&
                         task->samples_missing == c.expect_missing &&
@@ -134,6 +142,7 @@ bool print_fault_table(const FaultCounts& c, const TaskCounts* task) {
       {"link losses", c.expect_link_losses, task ? task->link_losses : 0},
       {"sequence jumps", c.expect_sequence_jumps, task ? task->sequence_jumps : 0},
       {"other writer", c.expect_other_writer, task ? task->samples_other_writer : 0},
+      {"foreign torques*", c.second_controller_torques, task ? task->sim_torques_other_writer : 0},
   };
   bool all = task != nullptr;
   std::printf("  %-18s %12s %12s\n", "task count", "expected", "counted");

@@ -22,6 +22,8 @@ struct TaskCounts {
   std::uint64_t link_losses = 0;
   std::uint64_t sequence_jumps = 0;
   std::uint64_t samples_other_writer = 0;
+  // Counted by the simulator's own port, not the task: second-controller torques refused.
+  std::uint64_t sim_torques_other_writer = 0;
 };
 nlohmann::ordered_json fault_report(const FaultCounts& c, const TaskCounts* task);
 // Prints the table on stdout; returns true if every expected count matches the task's.

@@ -241,6 +241,10 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
                   std::to_string(o.faults.delay_steps_max) + ": needs >= " + std::to_string(need));
     }
   }
+  if (!o.security_dir.empty() && o.faults.second_controller_rate > 0.0) {
+    return fail("--fault-second-controller is for the plain bus (on the secure profile the "
+                "simulator's pin refuses another controller before it is counted)");
+  }
   if (!o.security_dir.empty() && !o.dds()) {
     return fail("--security needs --controller dds-lockstep or dds-realtime");
   }

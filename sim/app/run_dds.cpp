@@ -102,6 +102,7 @@ int run_over_dds(const Options& o, const ScenarioSpec& spec) {
   pc.no_answer_timeout_s = o.no_answer_timeout_s;
   pc.time_scale = o.time_scale;
   pc.control_period_s = spec.sim.control_period_s;
+  pc.tolerate_second_controller = o.faults.second_controller_rate > 0.0;  // injected, counted
   if (!o.security_dir.empty() && !DdsPort::prepare_security(o.security_dir, pc, &error)) {
     std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
     return kExitBadInput;
@@ -155,6 +156,7 @@ int run_over_dds(const Options& o, const ScenarioSpec& spec) {
     task_counts.link_losses = d.task.link_losses;
     task_counts.sequence_jumps = d.task.sequence_jumps;
     task_counts.samples_other_writer = d.task.samples_other_writer;
+    task_counts.sim_torques_other_writer = d.torques_other_writer;
   }
   const TaskCounts* tc = have_task_counts ? &task_counts : nullptr;
   if (inject) {

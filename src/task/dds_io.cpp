@@ -385,6 +385,7 @@ void DdsIo::close() noexcept {
   }
   participant_ = 0;
   sample_reader_ = sample_writer_ = second_sample_writer_ = torque_reader_ = torque_writer_ = 0;
+  second_torque_writer_ = 0;
   mode_reader_ = mode_writer_ = health_reader_ = health_writer_ = 0;
   waitset_ = primary_condition_ = command_condition_ = 0;
   for (Pin& p : pins_) {
@@ -495,6 +496,25 @@ bool DdsIo::write_sample_second_writer(const acs_msg_SensorSample& s) noexcept {
     }
   }
   return dds_write(second_sample_writer_, &s) == DDS_RETCODE_OK;
+}
+bool DdsIo::write_torque_second_writer(const acs_msg_TorqueCommand& c) noexcept {
+  if (second_torque_writer_ <= 0) {
+    if (torque_reader_ <= 0 || secure_) {
+      return false;
+    }
+    dds_qos_t* q = dds_create_qos();  // the reader's QoS: what it requests, a writer offers
+    if (dds_get_qos(torque_reader_, q) != DDS_RETCODE_OK) {
+      dds_delete_qos(q);
+      return false;
+    }
+    second_torque_writer_ = dds_create_writer(participant_, dds_get_topic(torque_reader_), q, nullptr);
+    dds_delete_qos(q);
+    if (second_torque_writer_ <= 0) {
+      second_torque_writer_ = 0;
+      return false;
+    }
+  }
+  return dds_write(second_torque_writer_, &c) == DDS_RETCODE_OK;
 }
 bool DdsIo::write_mode_command(const acs_msg_ModeCommand& c) noexcept {
   return mode_writer_ > 0 && dds_write(mode_writer_, &c) == DDS_RETCODE_OK;

@@ -90,6 +90,9 @@ class DdsIo {
   // Plant side, fault injection only: a second SensorSample writer on this participant (a
   // competing sensor; created at the first call) and a write through it.
   bool write_sample_second_writer(const acs_msg_SensorSample& s) noexcept;
+  // Plant side, fault injection only: a TorqueCommand writer of this participant (a second
+  // controller; created at the first call, on the plain bus only) and a write through it.
+  bool write_torque_second_writer(const acs_msg_TorqueCommand& c) noexcept;
   bool write_mode_command(const acs_msg_ModeCommand& c) noexcept;
 
   // Blocks until the primary reader (samples for the controller, torques for the plant,
@@ -161,6 +164,7 @@ class DdsIo {
   bool secure_ = false;
   dds_entity_t participant_ = 0;
   dds_entity_t sample_reader_ = 0, sample_writer_ = 0, second_sample_writer_ = 0;
+  dds_entity_t second_torque_writer_ = 0;
   dds_entity_t torque_reader_ = 0, torque_writer_ = 0;
   dds_entity_t mode_reader_ = 0, mode_writer_ = 0;
   dds_entity_t health_reader_ = 0, health_writer_ = 0;

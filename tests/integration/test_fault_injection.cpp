@@ -155,7 +155,7 @@ void expect_accounted(const SimRun& r) {
   EXPECT_TRUE(f.at("counts_match").get<bool>()) << f.dump(2);
   for (const char* k : {"samples_received", "samples_rejected", "samples_out_of_order",
                         "samples_missing", "link_losses", "sequence_jumps",
-                        "samples_other_writer"}) {
+                        "samples_other_writer", "simulator_torques_other_writer"}) {
     EXPECT_EQ(u(f, "expected_task_counts", k), u(f, "task_counts", k)) << k;
   }
   // Every in-order sample was answered; each step without a torque is an injected fault.
@@ -208,7 +208,12 @@ INSTANTIATE_TEST_SUITE_P(
         // Issue 12: corrupt sequence numbers and times (far ahead, older, a year ahead, an
         // hour earlier) and a second sensor writer: each costs the glitching sample only.
         FaultCase{"glitch", 43, {"--fault-glitch", "0.05"}, "glitches"},
-        FaultCase{"second_writer", 44, {"--fault-second-writer", "0.05"}, "second_writer_samples"}),
+        FaultCase{"second_writer", 44, {"--fault-second-writer", "0.05"}, "second_writer_samples"},
+        // A second controller answering samples: refused and counted by the simulator's port
+        // (its marker torque is never applied: expect_accounted checks every torque's bound
+        // and the counts, including the simulator's own count of refused torques).
+        FaultCase{"second_controller", 45, {"--fault-second-controller", "0.05"},
+                  "second_controller_torques"}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return std::string(i.param.name); });
 
 // A burst of bad samples longer than invalid_steps_to_safe (5): the task latches SAFE, its

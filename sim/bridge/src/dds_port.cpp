@@ -306,6 +306,9 @@ bool DdsPort::accept_torque_writer(std::uint64_t writer, std::int64_t now_ns) {
     health_writer_ = 0;  // its health writer is new too
     return true;
   }
+  if (cfg_.tolerate_second_controller) {
+    return false;  // injected: refused and counted above, never applied
+  }
   stats_.second_controller = true;
   throw DdsRunError(
       "a second controller answers on DDS domain " + std::to_string(cfg_.domain_id) +
@@ -447,6 +450,16 @@ bool DdsPort::send_unanswered(const SensorSample& sample) {
   return ok;
 }
 
+bool DdsPort::send_foreign_torque(const SensorSample& sample) {
+  acs_msg_TorqueCommand c{};
+  c.sequence_number = ++foreign_torque_sequence_;
+  c.sample_sequence = sample.sequence;
+  c.t_ns = sample.t_ns;
+  c.torque_B_Nm[0] = c.torque_B_Nm[1] = c.torque_B_Nm[2] = 0.012345678901;  // a marker
+  c.mode = 1;
+  return io_.write_torque_second_writer(c);
+}
+
 bool DdsPort::send_from_second_writer(const SensorSample& sample) {
   const bool ok = io_.write_sample_second_writer(to_msg(sample));
   ++stats_.samples_sent;
@@ -535,6 +548,8 @@ void DdsPort::drain_health(double wait_s) {
   const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(wait_s * 1e9);
   while (mono_ns() < deadline) {
     take_health();
+    int n = 0;
+    take_controller_torques(n);  // late ones are counted too (answers of no step now)
     const timespec pause{0, 20'000'000};
     nanosleep(&pause, nullptr);
   }

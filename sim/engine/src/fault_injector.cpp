@@ -28,7 +28,7 @@ bool FaultConfig::any() const {
   return drop_rate > 0.0 || drop_burst_rate > 0.0 || delay_rate > 0.0 || reorder_rate > 0.0 ||
          duplicate_rate > 0.0 || corrupt_rate > 0.0 || corrupt_burst_rate > 0.0 ||
          torque_loss_rate > 0.0 || outage_at_s >= 0.0 || glitch_rate > 0.0 ||
-         second_writer_rate > 0.0;
+         second_writer_rate > 0.0 || second_controller_rate > 0.0;
 }
 
 bool FaultConfig::validate(std::string* error) const {
@@ -47,7 +47,8 @@ bool FaultConfig::validate(std::string* error) const {
                {"corrupt_burst_rate", corrupt_burst_rate},
                {"torque_loss_rate", torque_loss_rate},
                {"glitch_rate", glitch_rate},
-               {"second_writer_rate", second_writer_rate}};
+               {"second_writer_rate", second_writer_rate},
+               {"second_controller_rate", second_controller_rate}};
   for (const auto& pr : probs) {
     if (!probability(pr.p)) {
       return fail(pr.key, "must be a probability in [0, 1], got " + std::to_string(pr.p));
@@ -216,6 +217,8 @@ void FaultInjectingPort::exchange(const SensorSample& sample, TorqueReply& reply
   const std::uint64_t delay_steps = 1 + rng_() % cfg_.delay_steps_max;
   const bool glitch = cfg_.glitch_rate > 0.0 && chance(cfg_.glitch_rate);
   const bool second_writer = cfg_.second_writer_rate > 0.0 && chance(cfg_.second_writer_rate);
+  const bool second_controller =
+      cfg_.second_controller_rate > 0.0 && chance(cfg_.second_controller_rate);
 
   bool drop = false;
   if (drop_burst_left_ > 0) {
@@ -289,6 +292,10 @@ void FaultInjectingPort::exchange(const SensorSample& sample, TorqueReply& reply
     ++counts_.expect_other_writer;
     ++counts_.second_writer_samples;
     last_faults_ |= kFaultSecondWriter;
+  }
+  if (second_controller && have_used_ && inner_->send_foreign_torque(s)) {
+    ++counts_.second_controller_torques;
+    last_faults_ |= kFaultSecondController;
   }
   deliver(s, corrupted);
   inner_->exchange(s, reply);

@@ -53,6 +53,9 @@ struct DdsPortConfig {
   // A torque writer other than the accepted one is a restarted controller (accepted) if the
   // accepted one has been silent this long, else a second controller (the run stops).
   double controller_handover_s = 1.0;
+  // Fault injection (--fault-second-controller): a second controller's torques are refused
+  // and counted (torques_other_writer) instead of stopping the run.
+  bool tolerate_second_controller = false;
   double time_scale = 1.0;          // realtime: simulated seconds per wall second
   double control_period_s = 0.1;    // realtime pacing
 };
@@ -115,6 +118,8 @@ class DdsPort final : public ControllerPort {
   bool send_unanswered(const SensorSample& sample) override;
   // The same from a second sensor writer of this participant (fault injection).
   bool send_from_second_writer(const SensorSample& sample) override;
+  // A marker TorqueCommand for `sample` from a second torque writer of this participant.
+  bool send_foreign_torque(const SensorSample& sample) override;
   // Sends a ModeCommand as given (its counter is set here) and waits for the task's answer:
   // true if accepted. For tests and operator tools that send kinds TimedCommand lacks.
   bool command_raw(acs_msg_ModeCommand m);
@@ -139,6 +144,7 @@ class DdsPort final : public ControllerPort {
                     std::uint8_t& status);
 
   DdsPortConfig cfg_{};
+  std::uint64_t foreign_torque_sequence_ = 0;
   acs::task::DdsIo io_{};
   // Secure profile: the operator participant's process (fork before any DDS entity).
   bool start_operator(std::string* error);

@@ -16,7 +16,9 @@
 //             answer awaited): a sequence far ahead (2^64-1-k) or a time a year ahead (the
 //             task refuses a jump), an older sequence or an earlier time (out of order);
 //   second    before a step's sample, a copy is published by a second sensor writer (the
-//             task uses the first writer and counts the other's samples).
+//             task uses the first writer and counts the other's samples);
+//   second controller  before a step's sample, a second TorqueCommand writer answers it with
+//             a marker torque (the simulator's port refuses and counts it, never applies it).
 // The glitch and second-writer draws are taken only when their rate is above 0, so that the
 // other faults of a seed fall where they fell before these existed.
 // It also predicts, independently of the task's code, what the task must count (the rule of
@@ -54,6 +56,7 @@ struct FaultConfig {
   double outage_s = 0.0;               // wall seconds without samples
   double glitch_rate = 0.0;            // probability per step of a corrupt-sequence/time copy
   double second_writer_rate = 0.0;     // probability per step of a second writer's copy
+  double second_controller_rate = 0.0; // probability per step of a second controller's torque
 
   bool any() const;
   // Checks ranges; false with "key: reason" in *error.
@@ -72,6 +75,7 @@ enum FaultBit : std::uint32_t {
   kFaultLateSent = 1u << 7,    // one or more held samples were sent at this step
   kFaultGlitch = 1u << 8,      // a corrupt-sequence or corrupt-time copy went before it
   kFaultSecondWriter = 1u << 9,  // a second writer's copy went before it
+  kFaultSecondController = 1u << 10,  // a second controller's torque for it was sent
 };
 
 struct FaultCounts {
@@ -87,6 +91,7 @@ struct FaultCounts {
   std::uint64_t outages = 0;
   std::uint64_t glitches = 0;          // corrupt-sequence or corrupt-time copies sent
   std::uint64_t second_writer_samples = 0;
+  std::uint64_t second_controller_torques = 0;  // the simulator's port must refuse them all
   std::uint64_t samples_written = 0;   // every write, duplicates and late ones included
   // What the task must count (the bookkeeping described above).
   std::uint64_t expect_received = 0;

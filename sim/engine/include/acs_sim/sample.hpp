@@ -59,6 +59,9 @@ class ControllerPort {
   // The same from a second sensor writer of the simulator (fault injection: a competing
   // sensor). A port without one returns false.
   virtual bool send_from_second_writer(const SensorSample& /*sample*/) { return false; }
+  // A TorqueCommand for this sample from a second controller (fault injection: the port must
+  // refuse and count it, never apply it). A port without a bus returns false.
+  virtual bool send_foreign_torque(const SensorSample& /*sample*/) { return false; }
 };
 
 }  // namespace acs::sim
