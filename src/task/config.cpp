@@ -9,7 +9,7 @@
 #define TOML_EXCEPTIONS 0
 #define TOML_ENABLE_FORMATTERS 0
 #include "acs/task/config.hpp"
-#include "toml_guard.hpp"
+#include "acs/task/toml_guard.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,6 +1,6 @@
-#include "task/dds_bus.hpp"
+#include "acs/task/dds_bus.hpp"
 
-#include "task/idl_convert.hpp"
+#include "acs/task/idl_convert.hpp"
 
 namespace acs::task {
 

@@ -1,4 +1,4 @@
-#include "task/dds_io.hpp"
+#include "acs/task/dds_io.hpp"
 
 #include <cstdio>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "task/health_publisher.hpp"
+#include "acs/task/health_publisher.hpp"
 
 namespace acs::task {
 

@@ -1,4 +1,4 @@
-#include "task/idl_convert.hpp"
+#include "acs/task/idl_convert.hpp"
 
 namespace acs::task {
 

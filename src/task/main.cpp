@@ -12,9 +12,9 @@
 
 #include "acs/task/config.hpp"
 #include "acs/task/executive.hpp"
-#include "task/dds_bus.hpp"
-#include "task/dds_io.hpp"
-#include "task/security.hpp"
+#include "acs/task/dds_bus.hpp"
+#include "acs/task/dds_io.hpp"
+#include "acs/task/security.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Init-time checks of the DDS Security files (OpenSSL's libcrypto; it allocates, which is
 // allowed here: this runs before the control loop, never in it).
-#include "task/security.hpp"
+#include "acs/task/security.hpp"
 
 #include <climits>
 #include <cstdlib>

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "task/dds_io.hpp"
+#include "acs/task/dds_io.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};

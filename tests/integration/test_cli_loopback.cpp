@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "../support/process.hpp"
-#include "task/dds_io.hpp"
+#include "acs/task/dds_io.hpp"
 
 namespace {
 

@@ -27,8 +27,8 @@
 
 #include "acs.h"
 #include "dds/dds.h"
-#include "task/dds_io.hpp"
-#include "task/security.hpp"
+#include "acs/task/dds_io.hpp"
+#include "acs/task/security.hpp"
 
 namespace {
 

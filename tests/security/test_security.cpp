@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "../support/process.hpp"
-#include "task/security.hpp"
+#include "acs/task/security.hpp"
 
 namespace {
 

@@ -16,7 +16,7 @@
 // 2. fuzz_scenario_loader / fuzz_task_config: toml++ 3.3.0 reaches __builtin_unreachable
 //    (undefined behaviour) for most non-ASCII code points outside strings and comments
 //    (`rate_hz = 10°`) and after a line-ending backslash; both loaders refuse such text
-//    first with "file:line:column: syntax: ..." (src/task/toml_guard.hpp).
+//    first with "file:line:column: syntax: ..." (include/acs/task/toml_guard.hpp).
 // 3. fuzz_scenario_loader: error messages could span lines (toml++ quotes the offending
 //    text, line breaks included; quoted keys may hold escaped control characters).
 #include <gtest/gtest.h>
@@ -28,7 +28,7 @@
 
 #include "acs/reorientation.hpp"
 #include "acs/task/config.hpp"
-#include "task/toml_guard.hpp"
+#include "acs/task/toml_guard.hpp"
 #if ACS_FUZZ_REGRESSION_SCENARIO
 #include "acs_sim/scenario.hpp"
 #endif

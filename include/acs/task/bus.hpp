@@ -1,9 +1,9 @@
 // The bus seam of the ACS task (F´-style typed ports): everything the executive exchanges
 // with the middleware, and nothing else. The executive is written against this interface
-// only; acs::task::DdsBus implements it over Cyclone DDS (src/task/dds_bus.*) and
+// only; acs::task::DdsBus implements it over Cyclone DDS (acs/task/dds_bus.hpp) and
 // acs::task::InMemoryBus (acs/task/in_memory_bus.hpp) in fixed-size memory, for the
 // simulator's in-process runs, the unit tests and the fuzzers. The messages mirror the IDL
-// types (idl/acs.idl) with the core's vector types; src/task/idl_convert.* is the one place
+// types (idl/acs.idl) with the core's vector types; acs/task/idl_convert.hpp is the one place
 // that converts between the two.
 //
 // Every received message carries the identity of its writer (DDS: the publication handle of

@@ -1,7 +1,7 @@
 #include "acs_sim/dds_port.hpp"
 
 #include "acs_sim/inprocess_port.hpp"
-#include "task/idl_convert.hpp"
+#include "acs/task/idl_convert.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

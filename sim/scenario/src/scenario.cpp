@@ -28,7 +28,7 @@
 #include "acs/controller.hpp"
 #include "acs/task/config_schema_toml.hpp"
 #include "acs_sim/inprocess_port.hpp"
-#include "task/toml_guard.hpp"
+#include "acs/task/toml_guard.hpp"
 
 namespace acs::sim {
 

@@ -36,7 +36,7 @@
 
 #include "acs_sim/sample.hpp"
 #include "acs/task/health.hpp"
-#include "task/dds_io.hpp"
+#include "acs/task/dds_io.hpp"
 
 namespace acs::sim {
 

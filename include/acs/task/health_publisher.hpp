@@ -9,7 +9,7 @@
 
 #include <cstdint>
 
-#include "task/dds_io.hpp"
+#include "acs/task/dds_io.hpp"
 
 namespace acs::task {
 

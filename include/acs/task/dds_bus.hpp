@@ -6,8 +6,8 @@
 #pragma once
 
 #include "acs/task/bus.hpp"
-#include "task/dds_io.hpp"
-#include "task/health_publisher.hpp"
+#include "acs/task/dds_io.hpp"
+#include "acs/task/health_publisher.hpp"
 
 namespace acs::task {
 
