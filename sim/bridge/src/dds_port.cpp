@@ -548,8 +548,12 @@ void DdsPort::drain_health(double wait_s) {
   const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(wait_s * 1e9);
   while (mono_ns() < deadline) {
     take_health();
-    int n = 0;
-    take_controller_torques(n);  // late ones are counted too (answers of no step now)
+    if (cfg_.tolerate_second_controller) {
+      // Injected second-controller torques still in flight are counted too (never applied;
+      // outside fault injection a torque now answers no step and is left alone).
+      int n = 0;
+      take_controller_torques(n);
+    }
     const timespec pause{0, 20'000'000};
     nanosleep(&pause, nullptr);
   }
