@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 
 #include "acs/task/convert.hpp"
 
@@ -126,7 +127,13 @@ void Executive::count_refusal(SampleVerdict v) noexcept {
 }
 
 bool Executive::clock_checks(const ReceivedSample& r, bool realtime) noexcept {
-  const std::int64_t age = r.reception_time_ns - r.source_time_ns;  // both wall clock
+  // Both wall clock; a writer chooses its source timestamp freely (dds_write_ts), so the
+  // difference saturates instead of overflowing.
+  std::int64_t age = 0;
+  if (__builtin_sub_overflow(r.reception_time_ns, r.source_time_ns, &age)) {
+    age = r.source_time_ns > r.reception_time_ns ? std::numeric_limits<std::int64_t>::min()
+                                                  : std::numeric_limits<std::int64_t>::max();
+  }
   if (age < -max_ahead_ns_) {
     ++health_.samples_ahead;  // the writer's clock runs ahead: it cannot look fresh forever
     return false;

@@ -104,13 +104,15 @@ std::uint64_t next_sequence(Bytes& b, std::uint64_t last) {
   return b.u64();
 }
 
-// A source time relative to the reception clock: on time, a little late or early, far ahead.
-std::int64_t source_offset(Bytes& b) {
+// A source time: on time, a little late or early, far ahead of the reception clock `now`,
+// or any int64 at all (a writer sets it freely with dds_write_ts).
+std::int64_t source_time(Bytes& b, std::int64_t now) {
   const std::uint8_t k = b.u8();
-  if (k < 160) return 0;
-  if (k < 200) return -static_cast<std::int64_t>(b.u16()) * 1'000'000;  // up to 65 s old
-  if (k < 240) return static_cast<std::int64_t>(b.u16()) * 1'000'000;   // up to 65 s ahead
-  return b.i64() / 2;
+  if (k < 160) return now;
+  if (k < 200) return fuzz::add_wrap(now, -static_cast<std::int64_t>(b.u16()) * 1'000'000);
+  if (k < 240) return fuzz::add_wrap(now, static_cast<std::int64_t>(b.u16()) * 1'000'000);
+  if (k < 250) return fuzz::add_wrap(now, b.i64() / 2);
+  return b.i64();
 }
 
 void describe() {
@@ -169,7 +171,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         seq[w] = next_sequence(b, seq[w]);
         t[w] = fuzz::next_time(b, t[w]);
         const task::SensorSampleMsg s = make_sample(b, seq[w], t[w]);
-        h.bus.push_sample(s, 1 + w, fuzz::add_wrap(h.clock.t, source_offset(b)));
+        h.bus.push_sample(s, 1 + w, source_time(b, h.clock.t));
         break;
       }
       case 3: {

@@ -455,6 +455,24 @@ TEST(Executive, ASourceClockAheadOfTheReceptionClockIsRefused) {
   EXPECT_EQ(r.health().samples_missing, 0u);  // the refused one was seen, not missing
 }
 
+// A writer picks its source timestamp freely: the extremes neither overflow nor pass.
+TEST(Executive, ExtremeSourceTimestampsAreRefusedWithoutOverflow) {
+  Rig r;
+  r.good_step();
+  r.advance(kPeriod);
+  r.bus->push_sample(sample(++r.seq, r.t_ns += kPeriod), kSensor,
+                     std::numeric_limits<std::int64_t>::max());
+  r.exec->lockstep_cycle();
+  EXPECT_EQ(r.health().samples_ahead, 1u);
+  // INT64_MIN as the source time: the age overflows an int64; realtime calls it stale.
+  r.advance(kPeriod);
+  r.bus->push_sample(sample(++r.seq, r.t_ns += kPeriod), kSensor,
+                     std::numeric_limits<std::int64_t>::min());
+  r.exec->realtime_tick(r.clock.t);
+  EXPECT_EQ(r.health().samples_stale, 1u);
+  EXPECT_EQ(r.good_step().sample_sequence, r.seq);
+}
+
 TEST(Executive, RealtimeRefusesASampleOlderThanItsMaximumAge) {
   Rig r;
   r.advance(kPeriod);
