@@ -92,7 +92,7 @@ foreach(_ref IN ITEMS "config;task" "scenario;scenario")
     continue()
   endif()
   add_test(NAME ${_doc}_reference_in_sync COMMAND ${CMAKE_COMMAND}
-    "-DCOMMAND=$<TARGET_FILE:acs_print_reference>;${_which}"
+    "-DCOMMAND=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:acs_print_reference>;${_which}"
     -DDOC=${PROJECT_SOURCE_DIR}/docs/${_doc}-reference.md
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${_doc}-reference.md
     "-DREGEN=$<TARGET_FILE:acs_print_reference> ${_which} > docs/${_doc}-reference.md"
@@ -101,7 +101,7 @@ foreach(_ref IN ITEMS "config;task" "scenario;scenario")
 endforeach()
 if(TARGET acs_task)
   add_test(NAME acs_task_print_config_reference COMMAND ${CMAKE_COMMAND}
-    "-DCOMMAND=$<TARGET_FILE:acs_task>;--print-config-reference"
+    "-DCOMMAND=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:acs_task>;--print-config-reference"
     -DDOC=${PROJECT_SOURCE_DIR}/docs/config-reference.md
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/config-reference-acs_task.md
     "-DREGEN=$<TARGET_FILE:acs_task> --print-config-reference > docs/config-reference.md"
