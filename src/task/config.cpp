@@ -46,13 +46,7 @@ constexpr GuidanceKind kKindValues[] = {GuidanceKind::kInertialDirection,
 constexpr const char* kReliabilities[] = {"best_effort", "reliable", nullptr};
 constexpr Reliability kReliabilityValues[] = {Reliability::kBestEffort, Reliability::kReliable};
 
-template <class E, std::size_t N>
-int index_of(const E (&values)[N], E v) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (values[i] == v) return static_cast<int>(i);
-  }
-  return -1;
-}
+using config::index_of;
 
 // Accessors of one member (m is an expression on TaskConfig c).
 #define ACS_REAL(m)                                                          \

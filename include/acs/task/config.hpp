@@ -68,7 +68,8 @@ const TaskRow* task_config_rows(std::size_t& count) noexcept;
 // the loader then fails saying that no row maps the field (it never blames another key).
 const TaskRow* task_config_row_for_field(const char* field) noexcept;
 
-// The reference (docs/config-reference.md), generated from the table, as markdown.
+// The reference (docs/config-reference.md), generated from the table, as markdown. Init time
+// only (it allocates): --print-config-reference and the tests, never the control loop.
 std::string config_reference_markdown();
 // Writes it to `out` (acs_task --print-config-reference); false on a write error.
 bool print_config_reference(std::FILE* out) noexcept;

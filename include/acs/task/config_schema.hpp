@@ -7,7 +7,8 @@
 // (docs/config-reference.md, docs/scenario-reference.md). Rules: docs/configuration.md.
 //
 // This header knows nothing of TOML (acs/task/config_schema_toml.hpp reads toml++ nodes with
-// these rows). Init-time code: it allocates (std::string), never throws, no RTTI.
+// these rows). Init-time code only (the loaders run before the control loop starts, and
+// --print-config-reference exits): it allocates (std::string), never throws, no RTTI.
 #pragma once
 
 #include <cmath>
@@ -20,6 +21,16 @@
 #include <string_view>
 
 namespace acs::config {
+
+// The position of `v` in a choice row's value list (for writing the current value back as its
+// name), or -1. Shared by both loaders' tables.
+template <class E, std::size_t N>
+int index_of(const E (&values)[N], E v) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (values[i] == v) return static_cast<int>(i);
+  }
+  return -1;
+}
 
 inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
 

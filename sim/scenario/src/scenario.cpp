@@ -93,13 +93,7 @@ constexpr TimedCommand::Kind kModeValues[] = {TimedCommand::Kind::kStandby,
                                               TimedCommand::Kind::kSafe,
                                               TimedCommand::Kind::kReorient};
 
-template <class E, std::size_t N>
-int index_of(const E (&values)[N], E v) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (values[i] == v) return static_cast<int>(i);
-  }
-  return -1;
-}
+using config::index_of;
 
 #define ACS_REAL(m)                                                           \
   .member = #m, .kind = Kind::kReal,                                          \
