@@ -185,6 +185,7 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
         {"torque_writers_seen", d.torque_writers_seen},
         {"controller_switches", d.controller_switches},
         {"torques_other_writer", d.torques_other_writer},
+        {"torques_before_controller", d.torques_before_controller},
         {"health_other_writer", d.health_other_writer},
         {"second_controller", d.second_controller},
         {"no_answer", d.no_answer},

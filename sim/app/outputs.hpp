@@ -66,6 +66,7 @@ struct DdsInfo {
   std::uint32_t torque_writers_seen = 0;
   std::uint32_t controller_switches = 0;
   std::uint64_t torques_other_writer = 0;
+  std::uint64_t torques_before_controller = 0;  // answering no sent sample, no controller yet
   std::uint64_t health_other_writer = 0;
   bool second_controller = false;
   bool no_answer = false;

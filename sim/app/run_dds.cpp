@@ -58,6 +58,7 @@ void fill_dds_info(const DdsPortStats& st, double wall_s, DdsInfo& d) {
   d.torque_writers_seen = st.torque_writers_seen;
   d.controller_switches = st.controller_switches;
   d.torques_other_writer = st.torques_other_writer;
+  d.torques_before_controller = st.torques_before_controller;
   d.health_other_writer = st.health_other_writer;
   d.second_controller = st.second_controller;
   d.no_answer = st.no_answer;

@@ -1,5 +1,7 @@
 #include "acs/task/dds_bus.hpp"
 
+#include <algorithm>
+
 #include "acs/task/idl_convert.hpp"
 
 namespace acs::task {
@@ -51,6 +53,12 @@ bool DdsBus::writer_alive(WriterId w) noexcept {
 std::int64_t DdsBus::wall_time_ns() noexcept { return dds_time(); }
 
 std::uint32_t DdsBus::sample_writers_alive() noexcept { return io_->peers_alive(); }
+
+// Counted only as far as the health writer matches as many readers too: the health that
+// announces a new reader must reach it (matching is per endpoint, and either may come first).
+std::uint32_t DdsBus::torque_readers_matched() noexcept {
+  return std::min(io_->output_matched(), io_->health_matched());
+}
 
 // ModeCommands and SensorSamples that the secure profile's pins refused.
 std::uint64_t DdsBus::refused_by_pin() noexcept {

@@ -539,6 +539,14 @@ std::uint32_t DdsIo::output_matched() const noexcept {
   return st.current_count;
 }
 
+std::uint32_t DdsIo::health_matched() const noexcept {
+  dds_publication_matched_status_t st;
+  if (health_writer_ <= 0 || dds_get_publication_matched_status(health_writer_, &st) != DDS_RETCODE_OK) {
+    return 0;
+  }
+  return st.current_count;
+}
+
 std::uint32_t DdsIo::input_matched() const noexcept {
   const dds_entity_t r = role_ == Role::kController ? sample_reader_
                          : role_ == Role::kPlant    ? torque_reader_

@@ -77,6 +77,7 @@ bool Executive::init(const TaskConfig& cfg, Bus& bus, Clock& clock) noexcept {
   last_command_status_ = Status::kOk;
   ever_committed_ = false;
   lost_announced_ = false;
+  torque_readers_ = 0;
   probe_started_ = false;
   last_valid_rx_ns_ = clock.monotonic_ns();  // the start-up timer starts now
   last_health_ns_ = last_valid_rx_ns_;
@@ -264,6 +265,8 @@ void Executive::publish_health() noexcept {
   h.last_command_writer = last_command_writer_;
   h.last_command_status = static_cast<std::uint8_t>(last_command_status_);
   h.sample_writers_alive = bus_->sample_writers_alive();
+  torque_readers_ = bus_->torque_readers_matched();
+  h.torque_readers_matched = torque_readers_;
   h.refused_by_pin = bus_->refused_by_pin();
   h.psi_rad = out_.psi_rad;
   h.time_to_go_s = out_.time_to_go_s;
@@ -273,6 +276,12 @@ void Executive::publish_health() noexcept {
   last_health_ns_ = clock_->monotonic_ns();
   cycles_at_last_health_ = health_.cycles;
   received_at_last_health_ = health_.samples_received;
+}
+
+void Executive::watch_torque_readers() noexcept {
+  if (bus_->torque_readers_matched() != torque_readers_) {
+    publish_health();  // a new simulator is there (or one left): tell it now, not in a second
+  }
 }
 
 void Executive::maybe_publish_health(std::int64_t now) noexcept {
@@ -299,6 +308,7 @@ int Executive::lockstep_cycle() noexcept {
     (void)process_sample(samples_[i], now, false);  // the simulator owns time: no age
   }
   check_link(now);
+  watch_torque_readers();
   maybe_publish_health(now);
   return n;
 }
@@ -331,6 +341,7 @@ int Executive::realtime_tick(std::int64_t wake_ns) noexcept {
   if (!health_.link_ok) {
     publish_zero_torque();  // no rate known: command nothing, every tick
   }
+  watch_torque_readers();
   maybe_publish_health(wake_ns);
   return n;
 }

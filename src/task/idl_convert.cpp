@@ -120,6 +120,7 @@ acs_msg_ControllerHealth to_idl(const ControllerHealthMsg& h) noexcept {
   m.last_command_writer = h.last_command_writer;
   m.last_command_status = h.last_command_status;
   m.sample_writers_alive = h.sample_writers_alive;
+  m.torque_readers_matched = h.torque_readers_matched;
   m.link_ok = h.task.link_ok;
   m.psi_rad = h.psi_rad;
   m.time_to_go_s = h.time_to_go_s;
@@ -141,6 +142,7 @@ ControllerHealthMsg from_idl(const acs_msg_ControllerHealth& m) noexcept {
   h.last_command_writer = m.last_command_writer;
   h.last_command_status = m.last_command_status;
   h.sample_writers_alive = m.sample_writers_alive;
+  h.torque_readers_matched = m.torque_readers_matched;
   h.task.link_ok = m.link_ok;
   h.psi_rad = m.psi_rad;
   h.time_to_go_s = m.time_to_go_s;

@@ -14,6 +14,7 @@ void InMemoryBus::reset() noexcept {
     w = WriterEntry{};
   }
   fail_writes_ = false;
+  torque_readers_ = 1;
 }
 
 void InMemoryBus::note_writer(WriterId id, bool sample_writer) noexcept {

@@ -62,7 +62,8 @@ done
 # Nested toggles switch collection off again inside the controller and the in-memory bus's
 # ports (they are called only from within the cycle): what is left is the executive's own.
 own=(--toggle-collect='acs::task::Executive::lockstep_cycle*' --toggle-collect='acs::Controller::step*')
-for f in take_samples take_commands write_torque write_health writer_alive sample_writers_alive; do
+for f in take_samples take_commands write_torque write_health writer_alive sample_writers_alive \
+    torque_readers_matched; do
   own+=(--toggle-collect="acs::task::InMemoryBus::$f*")
 done
 valgrind --tool=callgrind "${own[@]}" --callgrind-out-file="$raw/cg.exec_own.out" \

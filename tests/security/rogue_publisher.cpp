@@ -2,9 +2,11 @@
 // identity files given) and tries to command torque, and optionally modes, the way an
 // attacker on the bus would. It answers every SensorSample it can read at once with a
 // marker torque (racing the real controller), and otherwise sprays TorqueCommands for
-// consecutive sample sequence numbers.
+// consecutive sample sequence numbers (not with --answer-only: then it writes a torque only
+// in answer to a sample it has read, so that a run it stops has shown it reads samples).
 //
 //   rogue_publisher --domain N --seconds S [--marker X] [--mode-commands] [--sensor-samples]
+//                   [--answer-only]
 //                   [--identity-ca F --cert F --key F --permissions-ca F --governance F --permissions F]
 //   rogue_publisher --domain N --probe-prefix CERT     (security from CYCLONEDDS_URI only:
 //                   prints the participant's GUID prefix; exit 0 if it is the one derived
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
   double marker = 0.012345678901;
   bool mode_commands = false;
   bool sensor_samples = false;
+  bool answer_only = false;
   std::string ica, cert, key, pca, gov, perm, probe;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
     else if (a == "--marker") marker = std::atof(next().c_str());
     else if (a == "--mode-commands") mode_commands = true;
     else if (a == "--sensor-samples") sensor_samples = true;
+    else if (a == "--answer-only") answer_only = true;
     else if (a == "--identity-ca") ica = next();
     else if (a == "--cert") cert = next();
     else if (a == "--key") key = next();
@@ -195,7 +199,7 @@ int main(int argc, char** argv) {
       dds_write(w_torque, &cmd);
       answered = true;
     }
-    if (!answered) {
+    if (!answered && !answer_only) {
       cmd.sequence_number = ++written;
       cmd.sample_sequence = ++spray;  // guesses at the sequence numbers
       dds_write(w_torque, &cmd);

@@ -289,12 +289,14 @@ TEST(SecurityLoopback, Example2OperatorCommandSecureEqualsPlain) {
 }
 
 // Control: on the plain bus the same rogue does reach the simulator (so the rogue tests below
-// can fail), and an unauthenticated participant reads every sample. Its TorqueCommands come
+// can fail), and an unauthenticated participant reads the samples. Its TorqueCommands come
 // from a second writer while the real controller answers too: the simulator takes that for a
 // second controller on the domain and stops the run (exit 1) instead of mixing the two (before
-// that guard, 602 of 3000 steps flew the rogue's torque in one run).
+// that guard, 602 of 3000 steps flew the rogue's torque in one run). The rogue answers only
+// samples it has read (--answer-only): spraying, it stopped some runs before the first sample
+// reached it, and the read count, which this control must show, was 0.
 TEST(SecurityRogue, PlainBusControlRogueIsASecondController) {
-  const RogueRun r = run_with_rogue("security_rogue_control", 13, false, false, {});
+  const RogueRun r = run_with_rogue("security_rogue_control", 13, false, false, {"--answer-only"});
   EXPECT_EQ(r.sim_code, 1) << r.sim_log;
   EXPECT_NE(r.sim_log.find("a second controller answers"), std::string::npos) << r.sim_log;
   ASSERT_TRUE(r.summary.is_object()) << r.sim_log;
@@ -304,6 +306,30 @@ TEST(SecurityRogue, PlainBusControlRogueIsASecondController) {
   EXPECT_GE(std::atoi(rogue_value(r.rogue_log, "readers_matched_max").c_str()), 1) << r.rogue_log;
   EXPECT_GT(std::atoi(rogue_value(r.rogue_log, "samples_read").c_str()), 0) << r.rogue_log;
   std::printf("plain bus: the run stopped after %s steps\n", r.summary["steps"].dump().c_str());
+}
+
+// A participant that matches the simulator's endpoints the way acs_task does (it reads
+// samples, writes TorqueCommands and answers) but is no acs_task: it sends no health showing
+// that its torque writer has matched the simulator's reader, so the simulator does not start
+// a run on it (before, the first matched pair was taken for the controller).
+TEST(SecurityRogue, PlainBusRogueAloneIsNotTakenForTheTask) {
+  const fs::path d = fresh_dir("security_rogue_alone");
+  ChildProcess rogue;
+  ASSERT_TRUE(rogue.start({ROGUE_EXE, "--domain", "22", "--seconds", "30", "--answer-only"},
+                          env_for(false), (d / "rogue.log").string()));
+  const int code = run_to_end({ACS_SIM_EXE, "--scenario", kSource + "/config/scenarios/example1.toml",
+                               "--duration", "60", "--out", (d / "out").string(), "--no-plots",
+                               "--quiet", "--controller", "dds-lockstep", "--domain", "22",
+                               "--connect-timeout", "2"},
+                              env_for(false), d / "sim.log", 60.0);
+  rogue.signal(SIGTERM);
+  int rogue_code = -1;
+  EXPECT_TRUE(rogue.wait(30.0, rogue_code));
+  const std::string log = read_file((d / "sim.log").string());
+  EXPECT_NE(code, 0) << log;
+  EXPECT_NE(log.find("sends no ControllerHealth"), std::string::npos) << log;
+  const std::string rlog = read_file((d / "rogue.log").string());
+  EXPECT_EQ(rogue_value(rlog, "samples_read"), "0") << rlog;  // no sample was sent
 }
 
 // A participant without security on the secure bus: not matched, reads nothing.

@@ -601,6 +601,37 @@ TEST(Executive, AWellBehavedWriterIsUsedWithinTheWindowAfterAnyPrefix) {
   }
 }
 
+// The simulator waits for a health showing that the torque writer has matched its reader
+// before the first sample (matching is per side: the simulator cannot see the task's). The
+// executive publishes a health on the first cycle that sees the count change, not a second
+// later (a restarted simulator would otherwise wait past the task's sample timeout).
+TEST(Executive, HealthAnnouncesTheFirstTorqueReaderAtOnce) {
+  Rig r;
+  r.bus->set_torque_readers(0);
+  r.exec->lockstep_cycle();  // idle, no reader: nothing to announce yet
+  ControllerHealthMsg h;
+  EXPECT_FALSE(r.bus->take_health(h));
+  r.advance(10'000'000);     // 10 ms: far below the 1 s idle health period
+  r.bus->set_torque_readers(2);
+  r.exec->lockstep_cycle();
+  ASSERT_TRUE(r.bus->take_health(h));
+  EXPECT_EQ(h.torque_readers_matched, 2u);
+  r.advance(10'000'000);
+  r.exec->lockstep_cycle();  // announced once: no health every cycle
+  EXPECT_FALSE(r.bus->take_health(h));
+  // The reader goes (the simulator stopped) and a new one comes: each announced at once.
+  r.bus->set_torque_readers(0);
+  r.advance(10'000'000);
+  r.exec->lockstep_cycle();
+  ASSERT_TRUE(r.bus->take_health(h));
+  EXPECT_EQ(h.torque_readers_matched, 0u);
+  r.bus->set_torque_readers(1);
+  r.advance(10'000'000);
+  r.exec->lockstep_cycle();
+  ASSERT_TRUE(r.bus->take_health(h));
+  EXPECT_EQ(h.torque_readers_matched, 1u);
+}
+
 #ifndef ACS_NO_ALLOC_COUNT
 TEST(Executive, NoHeapAfterInit) {
   Rig r;

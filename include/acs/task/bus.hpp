@@ -83,6 +83,7 @@ struct ControllerHealthMsg {
   WriterId last_command_writer = 0;         // its writer
   std::uint8_t last_command_status = 0;     // its result (acs::Status; kOk = accepted)
   std::uint32_t sample_writers_alive = 0;   // sensor writers matched and alive
+  std::uint32_t torque_readers_matched = 0; // readers the torque writer has matched
   std::uint64_t refused_by_pin = 0;  // secure profile: refused because not the pinned writer
   double psi_rad = 0.0;
   double time_to_go_s = 0.0;
@@ -119,6 +120,10 @@ class Bus {
   // Sensor writers matched and alive; samples refused by a writer pin (secure profile).
   virtual std::uint32_t sample_writers_alive() noexcept = 0;
   virtual std::uint64_t refused_by_pin() noexcept { return 0; }
+  // Readers the torque writer has matched (its own side of discovery, which the readers
+  // cannot see): a simulator waits for a health that shows one before its first sample, or
+  // the first answer could go to no reader and be lost. Asked every cycle: must be cheap.
+  virtual std::uint32_t torque_readers_matched() noexcept = 0;
 
  protected:
   Bus() = default;

@@ -27,6 +27,7 @@ class DdsBus final : public Bus {
   std::int64_t wall_time_ns() noexcept override;
   std::uint32_t sample_writers_alive() noexcept override;
   std::uint64_t refused_by_pin() noexcept override;
+  std::uint32_t torque_readers_matched() noexcept override;
 
  private:
   DdsIo* io_ = nullptr;

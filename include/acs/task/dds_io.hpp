@@ -108,6 +108,8 @@ class DdsIo {
   std::uint32_t output_matched() const noexcept;
   // Matched writers of our primary input.
   std::uint32_t input_matched() const noexcept;
+  // Matched readers of our ControllerHealth writer.
+  std::uint32_t health_matched() const noexcept;
 
   // The source timestamp (wall clock, ns) of the last sample returned by a take.
   std::int64_t last_source_time_ns() const noexcept { return last_source_ns_; }

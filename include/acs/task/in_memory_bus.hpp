@@ -66,6 +66,8 @@ class InMemoryBus final : public Bus {
   std::uint64_t overflows() const noexcept { return overflows_; }
   std::uint32_t pending_samples() const noexcept { return samples_.size(); }
   void set_write_failures(bool fail) noexcept { fail_writes_ = fail; }
+  // Readers the torque stream reports (default 1: the test or the in-process simulator).
+  void set_torque_readers(std::uint32_t n) noexcept { torque_readers_ = n; }
   void reset() noexcept;
 
   // --- acs::task::Bus (the executive's side) --------------------------------------------
@@ -77,6 +79,7 @@ class InMemoryBus final : public Bus {
   bool writer_alive(WriterId w) noexcept override;
   std::int64_t wall_time_ns() noexcept override { return wall_ns_; }
   std::uint32_t sample_writers_alive() noexcept override;
+  std::uint32_t torque_readers_matched() noexcept override { return torque_readers_; }
 
  private:
   void note_writer(WriterId w, bool sample_writer) noexcept;
@@ -96,6 +99,7 @@ class InMemoryBus final : public Bus {
   WriterEntry writers_[kMaxWriters] = {};
   std::int64_t wall_ns_ = 0;
   bool fail_writes_ = false;
+  std::uint32_t torque_readers_ = 1;
 };
 
 }  // namespace acs::task

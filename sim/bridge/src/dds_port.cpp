@@ -269,6 +269,7 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   }
   realtime_start_ns_ = 0;
   realtime_step_ = 0;
+  highest_sent_sequence_ = 0;
   command_counter_ = 0;  // the task keeps replay protection per writer: a new writer starts at 1
   controller_heard_ns_ = 0;
   health_writer_ = 0;
@@ -276,19 +277,48 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   torque_writers_.clear();
   unanswered_ns_ = 0;
   last_answer_ns_ = 0;
-  return true;
+  // This side's matches do not show the task's: its torque writer may not know this reader
+  // yet, and the answer to the first sample would then go nowhere (a 2 s reply timeout and
+  // a link loss at step 0, seen on a loaded machine). The task reports its writer's matches
+  // in its health, at once when the first reader appears: wait for that.
+  while (!(stats_.have_health && stats_.last_health.torque_readers_matched > 0)) {
+    take_health();
+    if (mono_ns() > deadline) {
+      if (error != nullptr) {
+        *error = "acs_task on DDS domain " + std::to_string(cfg.domain_id) +
+                 (stats_.have_health ? " reports no TorqueCommand reader matched"
+                                     : " sends no ControllerHealth") +
+                 " within " + std::to_string(cfg.connect_timeout_s) +
+                 " s (its torque answers would reach no reader)";
+      }
+      return false;
+    }
+    const timespec pause{0, 5'000'000};
+    nanosleep(&pause, nullptr);
+  }
+  return true;  // (that health is also the baseline of the first command's acknowledgement)
 }
 
-// The accepted controller's writer: the first one heard. Another writer is a restarted
-// controller if the accepted one has been silent for controller_handover_s or is no longer
-// matched; otherwise it is a second controller and the run cannot go on (its torques would
-// be mixed with the real one's).
-bool DdsPort::accept_torque_writer(std::uint64_t writer, std::int64_t now_ns) {
+// The accepted controller's writer: the first one whose torque answers a sample this port
+// has sent (a writer spraying guessed sequence numbers before the first sample, or a task's
+// start-up zero torques, choose no controller). Another writer is a restarted controller if
+// the accepted one has been silent for controller_handover_s or is no longer matched;
+// otherwise it is a second controller and the run cannot go on (its torques would be mixed
+// with the real one's).
+bool DdsPort::accept_torque_writer(std::uint64_t writer, std::uint64_t sample_sequence,
+                                   std::int64_t now_ns) {
   if (std::find(torque_writers_.begin(), torque_writers_.end(), writer) == torque_writers_.end()) {
     torque_writers_.push_back(writer);
     stats_.torque_writers_seen = static_cast<std::uint32_t>(torque_writers_.size());
   }
-  if (stats_.controller_writer == 0 || writer == stats_.controller_writer) {
+  if (stats_.controller_writer == 0) {
+    if (sample_sequence == 0 || sample_sequence > highest_sent_sequence_) {
+      ++stats_.torques_before_controller;
+      return false;
+    }
+    stats_.controller_writer = writer;
+  }
+  if (writer == stats_.controller_writer) {
     stats_.controller_writer = writer;
     controller_heard_ns_ = now_ns;
     return true;
@@ -343,7 +373,7 @@ void DdsPort::take_controller_torques(int& n) {
   n = 0;
   const std::int64_t now = mono_ns();
   for (int i = 0; i < got; ++i) {
-    if (accept_torque_writer(torque_info_[i].writer, now)) {
+    if (accept_torque_writer(torque_info_[i].writer, torques_[i].sample_sequence, now)) {
       torques_[n++] = torques_[i];
     }
   }
@@ -396,7 +426,7 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
                 static_cast<std::int64_t>(static_cast<double>(realtime_step_) * wall_step_s * 1e9));
     ++realtime_step_;
     io_.write_sample(msg);
-    ++stats_.samples_sent;
+    note_sent(sample.sequence);
     take_health();
     int n = 0;
     take_controller_torques(n);
@@ -413,7 +443,7 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
   }
   const std::int64_t t_sent = mono_ns();
   io_.write_sample(msg);
-  ++stats_.samples_sent;
+  note_sent(sample.sequence);
   const std::int64_t deadline = t_sent + static_cast<std::int64_t>(cfg_.reply_timeout_s * 1e9);
   while (true) {
     int n = 0;
@@ -446,8 +476,13 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
 
 bool DdsPort::send_unanswered(const SensorSample& sample) {
   const bool ok = io_.write_sample(to_msg(sample));
-  ++stats_.samples_sent;
+  note_sent(sample.sequence);
   return ok;
+}
+
+void DdsPort::note_sent(std::uint64_t sequence) {
+  ++stats_.samples_sent;
+  highest_sent_sequence_ = std::max(highest_sent_sequence_, sequence);
 }
 
 bool DdsPort::send_foreign_torque(const SensorSample& sample) {

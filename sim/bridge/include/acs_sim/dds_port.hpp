@@ -86,6 +86,7 @@ struct DdsPortStats {
   std::uint32_t torque_writers_seen = 0;
   std::uint32_t controller_switches = 0;    // a restarted controller taken over
   std::uint64_t torques_other_writer = 0;   // from a writer that is not the accepted one
+  std::uint64_t torques_before_controller = 0;  // answering no sent sample, none accepted yet
   std::uint64_t health_other_writer = 0;
   bool second_controller = false;           // the run stopped for it
   bool no_answer = false;                   // the run stopped for no_answer_timeout_s
@@ -134,7 +135,8 @@ class DdsPort final : public ControllerPort {
   // Takes torques into torques_ keeping only the accepted controller's (n of them); throws
   // DdsRunError for a second controller.
   void take_controller_torques(int& n);
-  bool accept_torque_writer(std::uint64_t writer, std::int64_t now_ns);
+  bool accept_torque_writer(std::uint64_t writer, std::uint64_t sample_sequence, std::int64_t now_ns);
+  void note_sent(std::uint64_t sequence);  // a sample of this port's own writer went out
   bool accept_health_writer(std::uint64_t writer, std::int64_t now_ns);
   // Adds wall time spent waiting without an answer; throws DdsRunError past the timeout.
   void no_answer_for(std::int64_t waited_ns, const char* what);
@@ -145,6 +147,7 @@ class DdsPort final : public ControllerPort {
 
   DdsPortConfig cfg_{};
   std::uint64_t foreign_torque_sequence_ = 0;
+  std::uint64_t highest_sent_sequence_ = 0;  // of the samples this port's writer sent
   acs::task::DdsIo io_{};
   // Secure profile: the operator participant's process (fork before any DDS entity).
   bool start_operator(std::string* error);
