@@ -104,6 +104,8 @@ int run_over_dds(const Options& o, const ScenarioSpec& spec) {
   pc.time_scale = o.time_scale;
   pc.control_period_s = spec.sim.control_period_s;
   pc.tolerate_second_controller = o.faults.second_controller_rate > 0.0;  // injected, counted
+  pc.second_torque_writer = o.faults.second_controller_rate > 0.0;
+  pc.second_sample_writer = o.faults.second_writer_rate > 0.0;
   if (!o.security_dir.empty() && !DdsPort::prepare_security(o.security_dir, pc, &error)) {
     std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
     return kExitBadInput;

@@ -477,44 +477,45 @@ bool DdsIo::write_health(const acs_msg_ControllerHealth& h) noexcept {
 bool DdsIo::write_sample(const acs_msg_SensorSample& s) noexcept {
   return sample_writer_ > 0 && dds_write(sample_writer_, &s) == DDS_RETCODE_OK;
 }
-bool DdsIo::write_sample_second_writer(const acs_msg_SensorSample& s) noexcept {
-  if (second_sample_writer_ <= 0) {
-    if (sample_writer_ <= 0) {
-      return false;
-    }
-    // Same topic and QoS as the first writer (init-like: allocates once, at the first call).
-    dds_qos_t* q = dds_create_qos();
-    if (dds_get_qos(sample_writer_, q) != DDS_RETCODE_OK) {
-      dds_delete_qos(q);
-      return false;
-    }
-    second_sample_writer_ = dds_create_writer(participant_, dds_get_topic(sample_writer_), q, nullptr);
-    dds_delete_qos(q);
-    if (second_sample_writer_ <= 0) {
-      second_sample_writer_ = 0;
-      return false;
-    }
+namespace {
+// A writer on `like`'s topic with `like`'s QoS (init time: allocates); 0 on failure.
+dds_entity_t writer_like(dds_entity_t participant, dds_entity_t like) noexcept {
+  dds_qos_t* q = dds_create_qos();
+  dds_entity_t w = 0;
+  if (dds_get_qos(like, q) == DDS_RETCODE_OK) {
+    w = dds_create_writer(participant, dds_get_topic(like), q, nullptr);
   }
-  return dds_write(second_sample_writer_, &s) == DDS_RETCODE_OK;
+  dds_delete_qos(q);
+  return w > 0 ? w : 0;
+}
+}  // namespace
+
+bool DdsIo::open_second_sample_writer() noexcept {
+  if (second_sample_writer_ <= 0 && sample_writer_ > 0) {
+    second_sample_writer_ = writer_like(participant_, sample_writer_);
+  }
+  return second_sample_writer_ > 0;
+}
+bool DdsIo::open_second_torque_writer() noexcept {
+  if (second_torque_writer_ <= 0 && torque_reader_ > 0 && !secure_) {
+    // The reader's QoS: what it requests, a writer offers.
+    second_torque_writer_ = writer_like(participant_, torque_reader_);
+  }
+  return second_torque_writer_ > 0;
+}
+std::uint32_t DdsIo::second_sample_writer_matched() const noexcept {
+  dds_publication_matched_status_t st;
+  if (second_sample_writer_ <= 0 ||
+      dds_get_publication_matched_status(second_sample_writer_, &st) != DDS_RETCODE_OK) {
+    return 0;
+  }
+  return st.current_count;
+}
+bool DdsIo::write_sample_second_writer(const acs_msg_SensorSample& s) noexcept {
+  return second_sample_writer_ > 0 && dds_write(second_sample_writer_, &s) == DDS_RETCODE_OK;
 }
 bool DdsIo::write_torque_second_writer(const acs_msg_TorqueCommand& c) noexcept {
-  if (second_torque_writer_ <= 0) {
-    if (torque_reader_ <= 0 || secure_) {
-      return false;
-    }
-    dds_qos_t* q = dds_create_qos();  // the reader's QoS: what it requests, a writer offers
-    if (dds_get_qos(torque_reader_, q) != DDS_RETCODE_OK) {
-      dds_delete_qos(q);
-      return false;
-    }
-    second_torque_writer_ = dds_create_writer(participant_, dds_get_topic(torque_reader_), q, nullptr);
-    dds_delete_qos(q);
-    if (second_torque_writer_ <= 0) {
-      second_torque_writer_ = 0;
-      return false;
-    }
-  }
-  return dds_write(second_torque_writer_, &c) == DDS_RETCODE_OK;
+  return second_torque_writer_ > 0 && dds_write(second_torque_writer_, &c) == DDS_RETCODE_OK;
 }
 bool DdsIo::write_mode_command(const acs_msg_ModeCommand& c) noexcept {
   return mode_writer_ > 0 && dds_write(mode_writer_, &c) == DDS_RETCODE_OK;

@@ -78,6 +78,7 @@ bool Executive::init(const TaskConfig& cfg, Bus& bus, Clock& clock) noexcept {
   ever_committed_ = false;
   lost_announced_ = false;
   torque_readers_ = 0;
+  sample_writers_ = 0;
   probe_started_ = false;
   last_valid_rx_ns_ = clock.monotonic_ns();  // the start-up timer starts now
   last_health_ns_ = last_valid_rx_ns_;
@@ -225,15 +226,19 @@ void Executive::check_link(std::int64_t now) noexcept {
   if (lost_announced_ || now - last_valid_rx_ns_ <= sample_timeout_ns_) {
     return;  // fresh, or already lost and reported (cleared by the next committed sample)
   }
-  // Lost (after samples had come), or none since start: counted and reported once.
+  // Lost (after samples had come), or none since start: counted and reported once. Only a
+  // loss latches the controller's SAFE (recovery after valid_steps_to_recover samples): before
+  // the first sample there was no stream to lose, and the first one starts the controller as
+  // it would have within the timeout (a run must not depend on how long its simulator took
+  // to start). Meanwhile the torque is zero and the health says SAFE, as for a loss.
   if (ever_committed_) {
     ++health_.link_losses;
+    controller_.declare_input_loss();
   } else {
     ++health_.startup_timeouts;
   }
   health_.link_ok = false;
   lost_announced_ = true;
-  controller_.declare_input_loss();
   publish_zero_torque();
   publish_health();
 }
@@ -264,7 +269,8 @@ void Executive::publish_health() noexcept {
   h.last_command_counter = last_command_counter_;
   h.last_command_writer = last_command_writer_;
   h.last_command_status = static_cast<std::uint8_t>(last_command_status_);
-  h.sample_writers_alive = bus_->sample_writers_alive();
+  sample_writers_ = bus_->sample_writers_alive();
+  h.sample_writers_alive = sample_writers_;
   torque_readers_ = bus_->torque_readers_matched();
   h.torque_readers_matched = torque_readers_;
   h.refused_by_pin = bus_->refused_by_pin();
@@ -278,8 +284,9 @@ void Executive::publish_health() noexcept {
   received_at_last_health_ = health_.samples_received;
 }
 
-void Executive::watch_torque_readers() noexcept {
-  if (bus_->torque_readers_matched() != torque_readers_) {
+void Executive::watch_peers() noexcept {
+  if (bus_->torque_readers_matched() != torque_readers_ ||
+      bus_->sample_writers_alive() != sample_writers_) {
     publish_health();  // a new simulator is there (or one left): tell it now, not in a second
   }
 }
@@ -308,7 +315,7 @@ int Executive::lockstep_cycle() noexcept {
     (void)process_sample(samples_[i], now, false);  // the simulator owns time: no age
   }
   check_link(now);
-  watch_torque_readers();
+  watch_peers();
   maybe_publish_health(now);
   return n;
 }
@@ -341,7 +348,7 @@ int Executive::realtime_tick(std::int64_t wake_ns) noexcept {
   if (!health_.link_ok) {
     publish_zero_torque();  // no rate known: command nothing, every tick
   }
-  watch_torque_readers();
+  watch_peers();
   maybe_publish_health(wake_ns);
   return n;
 }

@@ -46,9 +46,12 @@ std::string replace_line(std::string text, const std::string& key_prefix, const 
 
 // Example 1's controller with a reader history deep enough for the injector's bursts, and
 // Example 1's scenario pointing at it, shortened to `duration_s`.
-fs::path write_inputs(const fs::path& d, double duration_s) {
+fs::path write_inputs(const fs::path& d, double duration_s, double sample_timeout_s = 0.0) {
   std::string cfg = acs::test::read_file(kSource + "/config/acs.toml");
   cfg = replace_line(cfg, "history_depth", "history_depth = 16");
+  if (sample_timeout_s > 0.0) {
+    cfg = replace_line(cfg, "sample_timeout_s", "sample_timeout_s = " + std::to_string(sample_timeout_s));
+  }
   std::ofstream(d / "acs-faults.toml") << cfg;
   std::string sc = acs::test::read_file(kSource + "/config/scenarios/example1.toml");
   sc = replace_line(sc, "controller_config", "controller_config = \"acs-faults.toml\"");
@@ -318,7 +321,10 @@ TEST(FaultInjection, RefusedOutsideLockstepAndWithShallowHistory) {
 // 1, the task restarts its controller and gives the same result as for the first run.
 TEST(FaultInjection, SimulatorRestartGivesTheSameRun) {
   const fs::path d = fresh_dir("faults_sim_restart");
-  const fs::path scenario = write_inputs(d, 200.0);
+  // The second simulator must come back before the task's sample timeout, or the task rightly
+  // counts a link loss and latches SAFE for its first steps: 10 s here (1 s by default), so
+  // that a loaded machine's slow process start cannot make the runs differ.
+  const fs::path scenario = write_inputs(d, 200.0, 10.0);
   ChildProcess task;
   ASSERT_TRUE(task.start({ACS_TASK_EXE, "--config", (d / "acs-faults.toml").string(), "--lockstep",
                           "--domain", "41"},
@@ -345,6 +351,7 @@ TEST(FaultInjection, SimulatorRestartGivesTheSameRun) {
   // The task's counters run on across the restart; nothing was refused.
   EXPECT_EQ(s2.at("dds").at("task").at("samples_received").get<std::uint64_t>(), 2 * a.rows.size());
   EXPECT_EQ(s2.at("dds").at("task").at("samples_out_of_order").get<std::uint64_t>(), 0u);
+  EXPECT_EQ(s2.at("dds").at("task").at("link_losses").get<std::uint64_t>(), 0u);
 }
 
 // The task process killed and started again while the simulator runs in real time: the

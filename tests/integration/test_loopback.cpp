@@ -343,6 +343,7 @@ TEST(LoopbackStartup, TaskStartedBeforeTheSimulatorWaitsWithZeroTorque) {
   EXPECT_EQ(port.stats().last_health.startup_timeouts, 1u);
   EXPECT_EQ(port.stats().last_health.link_losses, 0u);
   EXPECT_EQ(port.stats().last_health.cycles, 0u);
+  EXPECT_EQ(port.stats().last_health.safe_entries, 0u);  // no stream lost: no SAFE latch
   stop_task(task, log);
 }
 

@@ -495,13 +495,22 @@ TEST(Executive, StartUpTimeoutIsNotALinkLossAndALossIsCountedOnce) {
   EXPECT_EQ(r.health().startup_timeouts, 1u);
   EXPECT_EQ(r.health().link_losses, 0u);
   EXPECT_FALSE(r.health().link_ok);
-  EXPECT_EQ(r.exec->controller().mode(), Mode::kSafe);  // latched by the timeout
+  EXPECT_EQ(r.bus->latest_health().mode, static_cast<std::uint8_t>(Mode::kSafe));
+  EXPECT_EQ(r.exec->controller().counters().safe_entries, 0u);  // no stream lost: no latch
   TorqueCommandMsg zero[InMemoryBus::kCapacity];
   const int n = r.bus->take_torques(zero, InMemoryBus::kCapacity);
   ASSERT_GE(n, 1);
   EXPECT_EQ(zero[n - 1].torque_B_Nm, Vec3::Zero());
   EXPECT_EQ(zero[n - 1].mode, static_cast<std::uint8_t>(Mode::kSafe));
-  for (int i = 0; i < 10; ++i) r.good_step();
+  // The first sample after the start-up timeout is flown in the commanded mode, exactly as
+  // without the timeout (a simulator that took 1.1 s to start gives the same run).
+  Rig quick;
+  const TorqueCommandMsg late = r.good_step();
+  const TorqueCommandMsg prompt = quick.good_step();
+  EXPECT_EQ(late.mode, static_cast<std::uint8_t>(Mode::kStabilize));
+  EXPECT_EQ(late.status, static_cast<std::uint8_t>(Status::kOk));
+  EXPECT_EQ(late.torque_B_Nm, prompt.torque_B_Nm);
+  for (int i = 0; i < 9; ++i) r.good_step();
   EXPECT_TRUE(r.health().link_ok);
   r.advance(1'100'000'000);
   r.exec->lockstep_cycle();
@@ -509,7 +518,9 @@ TEST(Executive, StartUpTimeoutIsNotALinkLossAndALossIsCountedOnce) {
   r.exec->lockstep_cycle();
   EXPECT_EQ(r.health().link_losses, 1u);  // once per loss
   EXPECT_EQ(r.health().startup_timeouts, 1u);
-  for (int i = 0; i < 10; ++i) r.good_step();
+  EXPECT_EQ(r.exec->controller().counters().safe_entries, 1u);  // a loss latches SAFE
+  EXPECT_EQ(r.good_step().mode, static_cast<std::uint8_t>(Mode::kSafe));
+  for (int i = 0; i < 9; ++i) r.good_step();
   EXPECT_TRUE(r.health().link_ok);
   EXPECT_EQ(r.exec->controller().mode(), Mode::kStabilize);  // recovered
 }

@@ -88,10 +88,14 @@ class DdsIo {
   bool writer_matched(WriterKind kind, std::uint64_t writer) noexcept;
   bool write_sample(const acs_msg_SensorSample& s) noexcept;
   // Plant side, fault injection only: a second SensorSample writer on this participant (a
-  // competing sensor; created at the first call) and a write through it.
+  // competing sensor) and a TorqueCommand writer (a second controller; plain bus only), each
+  // with the QoS of its topic's first endpoint. Opened before the run, so that discovery has
+  // matched them before their first write (a sample written at creation reaches no reader);
+  // the writes fail if the writer was not opened.
+  bool open_second_sample_writer() noexcept;
+  bool open_second_torque_writer() noexcept;
+  std::uint32_t second_sample_writer_matched() const noexcept;
   bool write_sample_second_writer(const acs_msg_SensorSample& s) noexcept;
-  // Plant side, fault injection only: a TorqueCommand writer of this participant (a second
-  // controller; created at the first call, on the plain bus only) and a write through it.
   bool write_torque_second_writer(const acs_msg_TorqueCommand& c) noexcept;
   bool write_mode_command(const acs_msg_ModeCommand& c) noexcept;
 

@@ -94,9 +94,9 @@ class Executive {
   bool clock_checks(const ReceivedSample& r, bool realtime) noexcept;
   void check_link(std::int64_t now) noexcept;
   void maybe_publish_health(std::int64_t now) noexcept;
-  // Publishes a health as soon as the torque readers matched change (a simulator waits for
-  // one showing its reader before its first sample).
-  void watch_torque_readers() noexcept;
+  // Publishes a health as soon as the torque readers matched or the sensor writers alive
+  // change (a simulator waits for one showing its reader before its first sample).
+  void watch_peers() noexcept;
   void count_refusal(SampleVerdict v) noexcept;
 
   TaskConfig cfg_{};
@@ -130,6 +130,7 @@ class Executive {
   bool probe_started_ = false;
   bool lost_announced_ = false;
   std::uint32_t torque_readers_ = 0;  // as in the last health
+  std::uint32_t sample_writers_ = 0;  // as in the last health
 };
 
 // Allocation probe (weak no-op defaults in executive.cpp; tests/integration provides real ones).

@@ -243,11 +243,20 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
     }
     return false;
   }
+  if ((cfg.second_sample_writer && !io_.open_second_sample_writer()) ||
+      (cfg.second_torque_writer && !io_.open_second_torque_writer())) {
+    if (error != nullptr) {
+      *error = "cannot create the fault injector's second writer (a second TorqueCommand writer "
+               "exists on the plain bus only)";
+    }
+    return false;
+  }
   const std::int64_t deadline = mono_ns() + static_cast<std::int64_t>(cfg.connect_timeout_s * 1e9);
   bool op_failed = false;
   // Secure: also until the controller's torque writer has passed the pin (its first answer
   // would otherwise be refused while it is being classified).
   while (io_.output_matched() == 0 || io_.input_matched() == 0 ||
+         (cfg.second_sample_writer && io_.second_sample_writer_matched() < io_.output_matched()) ||
          (cfg.secure && (io_.resolve_pins(), io_.allowed_writers() == 0)) ||
          (cfg.secure && !operator_ready(&why, op_failed))) {
     if (op_failed) {
@@ -280,14 +289,19 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   // This side's matches do not show the task's: its torque writer may not know this reader
   // yet, and the answer to the first sample would then go nowhere (a 2 s reply timeout and
   // a link loss at step 0, seen on a loaded machine). The task reports its writer's matches
-  // in its health, at once when the first reader appears: wait for that.
-  while (!(stats_.have_health && stats_.last_health.torque_readers_matched > 0)) {
+  // in its health, at once when the first reader appears: wait for that (and, with a second
+  // sensor writer, for the task's reader to have both).
+  const std::uint32_t writers = cfg.second_sample_writer ? 2U : 1U;
+  while (!(stats_.have_health && stats_.last_health.torque_readers_matched > 0 &&
+           stats_.last_health.sample_writers_alive >= writers)) {
     take_health();
     if (mono_ns() > deadline) {
       if (error != nullptr) {
         *error = "acs_task on DDS domain " + std::to_string(cfg.domain_id) +
-                 (stats_.have_health ? " reports no TorqueCommand reader matched"
-                                     : " sends no ControllerHealth") +
+                 (!stats_.have_health ? " sends no ControllerHealth"
+                  : stats_.last_health.torque_readers_matched == 0
+                      ? " reports no TorqueCommand reader matched"
+                      : " does not see both sensor writers of the fault injector") +
                  " within " + std::to_string(cfg.connect_timeout_s) +
                  " s (its torque answers would reach no reader)";
       }

@@ -56,6 +56,11 @@ struct DdsPortConfig {
   // Fault injection (--fault-second-controller): a second controller's torques are refused
   // and counted (torques_other_writer) instead of stopping the run.
   bool tolerate_second_controller = false;
+  // Fault injection: open the second sensor writer (--fault-second-writer) and the second
+  // torque writer (--fault-second-controller) before the run, and start only once the task
+  // has matched the second sensor writer too (its first sample would otherwise be lost).
+  bool second_sample_writer = false;
+  bool second_torque_writer = false;
   double time_scale = 1.0;          // realtime: simulated seconds per wall second
   double control_period_s = 0.1;    // realtime pacing
 };
