@@ -16,6 +16,7 @@ packages=(
   nlohmann-json3-dev            # simulator (summary.json)
   cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)
   openssl libssl-dev            # DDS Security profile: test PKI (openssl CLI), checks (libcrypto)
+  python3 python3-numpy         # tests/reference: the independent trajectory pins (numpy)
 )
 
 if [ $# -gt 0 ]; then

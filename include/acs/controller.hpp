@@ -9,7 +9,9 @@
 //   STANDBY    zero torque.
 //   STABILIZE  Theorem 1: point the body axis e_B at the guidance target.
 //   REORIENT   Theorem 2: fixed-time manoeuvre to q_B(t1), q̇_B(t1); after t1 hold q_B(t1)
-//              with Theorem 1.
+//              with Theorem 1. The plan (and its feed-forward û) is used for sample times
+//              t < t1 only; the sample at t1 itself and every later one hold q_B(t1), so no
+//              feed-forward is held past t1 (for t1 on the sample grid).
 //   SAFE       rate damping M = −k_safe J ω_B^BI when the rate is known, else zero torque.
 //              Entered on command, or automatically after `invalid_steps_to_safe`
 //              consecutive steps whose inputs the active mode cannot use; left
@@ -61,7 +63,8 @@ struct ControllerParams {
   StabilizationLaw law = StabilizationLaw::kVectorModel;
   PdGains tracking{};                   // Theorem 2 tracking gains (83)
   Vec3 torque_limit_B_Nm = Vec3::Constant(1.0);  // per axis, > 0
-  double spin_damping_per_s = 0.0;      // damping of the spin about q_B; 0 = off (as the paper)
+  double spin_damping_per_s = 0.0;      // damping of the inertial spin q_Bᵀω_B^BI; 0 = off (as
+                                        // the paper); limits.hpp, docs/errata.md
   double safe_rate_gain_per_s = 0.05;   // SAFE: M = −k J ω
   GuidanceParams guidance{};
   PlannerLimits planner{};
@@ -88,6 +91,16 @@ struct ValidationResult {
 
 // Validates the whole parameter set; nothing is changed.
 ValidationResult validate(const ControllerParams& p) noexcept;
+
+// The sample time t_ns (integer nanoseconds) in seconds, as one correctly rounded division:
+// the instant 1'000'100'000'000 ns becomes the same double as the decimal 1000.1 that a
+// command's t1 is written in, so the two compare exactly. (The product t_ns * 1e-9 does not:
+// 1e-9 is not a double, and 10^12 · 1e-9 = 1000.0000000000001.) Exact to rounding while t_ns
+// is a double, i.e. for |t_ns| <= 2^53 ns (104 days) and for every multiple of 0.1 s up to
+// 2^53 · 2^8 · 5^8 ns (73 years); beyond, t_ns is rounded to 53 bits first.
+constexpr double seconds_from_ns(std::int64_t t_ns) noexcept {
+  return static_cast<double>(t_ns) / 1e9;
+}
 
 // One sensor sample, as the task hands it over. Validity flags come from the sensors.
 struct ControllerInputs {

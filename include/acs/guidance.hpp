@@ -1,7 +1,7 @@
 // Guidance: the target direction q in a reference frame R, its derivatives, and R's motion.
 //  (a) a direction fixed in the inertial frame (R = I);
 //  (b) a ground station seen from the spacecraft, from on-board navigation in the Greenwich
-//      frame G (eqs. 45–58, with the ERRATA corrections to (45), (48) and (57)); R = G.
+//      frame G (eqs. 45–58, with the corrections (docs/errata.md) to (45), (48) and (57)); R = G.
 #pragma once
 
 #include "acs/status.hpp"

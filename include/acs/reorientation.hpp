@@ -1,5 +1,5 @@
-// Theorem 2: fixed-time terminal reorientation (eqs. 61–83, with the ERRATA corrections to
-// (66)/(80), (73) and (75)).
+// Theorem 2: fixed-time terminal reorientation (eqs. 61–83, with the corrections to (66)/(80),
+// (73) and (75) of docs/errata.md).
 //
 // An auxiliary vector x obeys ẍ = τ; the energy-optimal τ (77) that meets the four boundary
 // conditions (62)–(63) is linear in time, x is cubic. The planned direction is q̂_B = x/‖x‖,

@@ -243,7 +243,7 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
     s.first_error = Status::kTimeNotIncreasing;
     return;  // a sample from the past is not used at all
   }
-  s.t_s = static_cast<double>(in.t_ns) * 1e-9;
+  s.t_s = seconds_from_ns(in.t_ns);  // correctly rounded: compares exactly with a decimal t1
   auto note = [&s](Status st) {
     if (s.first_error == Status::kOk) {
       s.first_error = st;
@@ -505,7 +505,10 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
         goal_B = hold_goal_B_;
         out.time_to_go_s = plan_.valid() && s.t_s < plan_.t1_s() ? plan_.t1_s() - s.t_s : 0.0;
         PlanPoint pp;
-        if (plan_.valid() && s.t_s <= plan_.t1_s() && plan_.evaluate(s.t_s, pp) == Status::kOk) {
+        // The plan for t < t1 only: the torque of a step is held for the whole control period
+        // after it, so a plan point at t1 would apply t1's feed-forward û(t1) ≠ 0 for one
+        // period past t1. From t1 on, Theorem 1 holds q_B(t1).
+        if (plan_.valid() && s.t_s < plan_.t1_s() && plan_.evaluate(s.t_s, pp) == Status::kOk) {
           mu = tracking_mu(vs.q_B, vs.q_B_dot, pp.qhat_B, pp.qhat_B_dot, pp.uhat_B, p_.tracking);
           out.plan_active = true;
           out.qhat_B = pp.qhat_B;
@@ -526,7 +529,9 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
         torque = lyapunov_pointing_torque(p_.J_B, s.omega_BI_B, vs, lyapunov_goal_B,
                                           p_.stabilization, p_.spin_damping_per_s);
       } else {
-        const Vec3 spin = spin_damping_acceleration(vs.q_B, vs.omega_BR_B, p_.spin_damping_per_s);
+        // Spin damping (off by default, as the paper): removes the inertial spin q_Bᵀω_B^BI,
+        // not the spin relative to the guidance frame (limits.hpp, docs/errata.md).
+        const Vec3 spin = spin_damping_acceleration(vs, s.omega_BI_B, p_.spin_damping_per_s);
         torque = torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
       }
       have_hold_torque_ = all_finite(torque);
@@ -600,7 +605,7 @@ Status Controller::request_reorient(double t1_s, const Vec3& q_B_t1,
     st = Status::kOutOfRange;
   }
   if (st == Status::kOk && have_last_time_) {
-    const double span = t1_s - static_cast<double>(last_t_ns_) * 1e-9;
+    const double span = t1_s - seconds_from_ns(last_t_ns_);
     if (!(span >= p_.planner.min_duration_s && span <= p_.planner.max_duration_s)) {
       st = Status::kBadTimeSpan;
     }

@@ -39,12 +39,17 @@ Vec3 saturate_direction_preserving(const Vec3& torque_B, const Vec3& limit_B,
   return torque_B;
 }
 
-Vec3 spin_damping_acceleration(const Vec3& q_B, const Vec3& omega_BR_B,
+Vec3 spin_damping_acceleration(const VectorState& s, const Vec3& omega_BI_B,
                                double gain_per_s) noexcept {
   if (!(gain_per_s > 0.0)) {
     return Vec3::Zero();
   }
-  return -gain_per_s * q_B.dot(omega_BR_B) * q_B;
+  // ṡ = −k s for the inertial spin s = q_Bᵀ ω_B^BI (limits.hpp): the damping term and the
+  // frame's coupling into s (zero for an inertial target).
+  const double spin = s.q_B.dot(omega_BI_B);
+  const double a = -gain_per_s * spin - s.q_B_dot.dot(omega_BI_B) -
+                   s.q_B.dot(s.omega_RI_B.cross(s.omega_BR_B) + s.omega_RI_dot_B);
+  return a * s.q_B;
 }
 
 }  // namespace acs

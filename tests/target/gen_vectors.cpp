@@ -148,7 +148,8 @@ std::vector<VectorStep> stabilize_case() {
 }
 
 std::vector<VectorStep> reorient_case() {
-  // Example 2: ω_BI_B(t0) = q̇_B(t0) × q_B(t0) (ERRATA: the smallest rate consistent with it).
+  // Example 2: ω_BI_B(t0) = q̇_B(t0) × q_B(t0) (docs/errata.md: the smallest rate consistent
+  // with it).
   const Vec3 q0(-0.162161484770419, 0.635129976541619, -0.755191078969618);
   const Vec3 qd0 = Vec3(0.296186315679564, -0.828484883752114, -0.760371266945204) * 1e-4;
   return closed_loop(ParamSet::kExample2, Body{kLambda0, qd0.cross(q0)},

@@ -1,7 +1,7 @@
-// Core math, part 3: ground-station guidance (45)–(58) with the ERRATA corrections to (45),
-// (48) and (57). The truth is an orbit propagated with odeint in the INERTIAL frame (two-body,
-// Example 1's elements, converted with the test's own Kepler→Cartesian), turned into the
-// Greenwich frame G with θ(t) = θ̇ t; the line of sight q_G(t) = (s_G − r_G)/‖·‖ is then
+// Core math, part 3: ground-station guidance (45)–(58) with the corrections to (45), (48) and
+// (57) of docs/errata.md. The truth is an orbit propagated with odeint in the INERTIAL frame
+// (two-body, Example 1's elements, converted with the test's own Kepler→Cartesian), turned into
+// the Greenwich frame G with θ(t) = θ̇ t; the line of sight q_G(t) = (s_G − r_G)/‖·‖ is then
 // differentiated numerically.
 #include <gtest/gtest.h>
 

@@ -80,6 +80,9 @@ TEST(CoreLimits, SaturationEdgeCases) {
 }
 
 TEST(CoreLimits, SpinDampingIsAlongQAndOffForZeroGain) {
+  // An inertial target (R = I, q_I fixed): ω_B^BR = ω_B^BI, q̇_B = −ω × q_B, and the damping
+  // is the plain −k (q_Bᵀω) q_B. (With R turning it also cancels the frame's coupling into
+  // the inertial spin: tests/unit/test_core_vector_model.cpp, test_core_laws.cpp.)
   std::mt19937_64 g(0x5eed5002);
   std::normal_distribution<double> N(0, 1);
   for (int n = 0; n < 2000; ++n) {
@@ -87,11 +90,15 @@ TEST(CoreLimits, SpinDampingIsAlongQAndOffForZeroGain) {
     q.normalize();
     const Vec3 w = Vec3(N(g), N(g), N(g)) * 0.05;
     const double k = 0.5 * std::fabs(N(g));
-    const Vec3 a = acs::spin_damping_acceleration(q, w, k);
+    acs::VectorState s;
+    s.q_B = q;
+    s.omega_BR_B = w;
+    s.q_B_dot = -w.cross(q);
+    const Vec3 a = acs::spin_damping_acceleration(s, w, k);
     EXPECT_LE(a.cross(q).norm(), 1e-16);                 // parallel to q_B
-    EXPECT_NEAR(a.dot(q), -k * q.dot(w), 1e-15 * std::fabs(k * q.dot(w)) + 1e-300);         // −k (qᵀω) along q
+    EXPECT_NEAR(a.dot(q), -k * q.dot(w), 1e-15 * std::fabs(k * q.dot(w)) + 1e-17);  // −k (qᵀω)
     EXPECT_LE(a.dot(q) * q.dot(w), 0.0);                  // opposes the spin
-    EXPECT_EQ(acs::spin_damping_acceleration(q, w, 0.0), Vec3::Zero());
+    EXPECT_EQ(acs::spin_damping_acceleration(s, w, 0.0), Vec3::Zero());
   }
 }
 

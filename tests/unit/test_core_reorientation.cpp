@@ -1,4 +1,5 @@
-// Core math, part 4: Theorem 2's reorientation plan (61)–(80), ERRATA-corrected (66), (73).
+// Core math, part 4: Theorem 2's reorientation plan (61)–(80), with (66) and (73) as corrected
+// in docs/errata.md.
 // Checks: boundary conditions on x, ẋ and on q̂, dq̂/dt; ẋ, τ, dq̂/dt and û against finite
 // differences of the plan's own x and q̂; the cubic against an independent Hermite cubic;
 // delta_min against a brute-force dense search; rejections; near-antipodal repair.

@@ -352,6 +352,7 @@ acs::VectorState state_at_zero(const RandomCase& c, acs::ReferenceFrameMotion& f
 // Analytic, independent of (22)–(33): Euler's equation for ω̇_B^BI, the frame kinematics for
 // ω̇_B^BR, and q_B = C_BR(t) q_R(t) differentiated twice with C' = −[ω_BR×] C.
 struct TrueAccel {
+  Vec3 w_BI_dot;
   Vec3 w_BR_dot;
   Vec3 q_B, q_B_dot, q_B_ddot;
 };
@@ -362,6 +363,7 @@ TrueAccel true_accel(const RandomCase& c, const Vec3& M) {
   const Vec3 w_BR = c.w_BI - w_RI_B;
   const Vec3 w_BI_dot = c.J.lu().solve(M - c.w_BI.cross(c.J * c.w_BI));
   // d/dt (C ω_R^RI) = Ċ ω_R^RI + C ω̇_R^RI = ω_RI_B × ω_BR + C ω̇_R^RI.
+  r.w_BI_dot = w_BI_dot;
   r.w_BR_dot = w_BI_dot - (w_RI_B.cross(w_BR) + C * c.w_ri1);
   const Mat3 Cd = -skew(w_BR) * C;
   const Mat3 Cdd = -skew(r.w_BR_dot) * C - skew(w_BR) * Cd;
@@ -413,6 +415,8 @@ TEST(CoreVectorModel, TorqueForRealizesMuInTrueDynamicsAnalytic) {
               worst_wdot, worst_inverse);
 }
 
+double tr_spin(const TrueAccel& a, const Vec3& w_BI) { return a.q_B.dot(w_BI); }
+
 TEST(CoreVectorModel, SpinDampingAlongQDoesNotChangeQddotButChangesSpin) {
   Rng rng(0x5eed2002);
   for (int n = 0; n < 200; ++n) {
@@ -420,16 +424,24 @@ TEST(CoreVectorModel, SpinDampingAlongQDoesNotChangeQddotButChangesSpin) {
     acs::ReferenceFrameMotion frame;
     const acs::VectorState s = state_at_zero(c, frame);
     const double k = rng.uni(0.01, 1.0);
-    const Vec3 extra = acs::spin_damping_acceleration(s.q_B, s.omega_BR_B, k);
+    const Vec3 extra = acs::spin_damping_acceleration(s, c.w_BI, k);
     const Vec3 M0 = acs::torque_for(c.J, c.w_BI, s, c.mu);
     const Vec3 M1 = acs::torque_for(c.J, c.w_BI, s, c.mu, extra);
     const TrueAccel a0 = true_accel(c, M0);
     const TrueAccel a1 = true_accel(c, M1);
     EXPECT_TRUE(near_rel(a1.q_B_ddot, a0.q_B_ddot, 1e-9));
-    // The extra torque acts on the spin: Δω̇_BR = −k (q_Bᵀ ω_BR) q_B.
+    // The extra torque acts on the spin only: Δω̇_BR ∥ q_B...
     const Vec3 dw = a1.w_BR_dot - a0.w_BR_dot;
-    const Vec3 want = -k * s.q_B.dot(s.omega_BR_B) * s.q_B;
-    EXPECT_TRUE(near_rel(dw, want, 1e-7, 1e-15));
+    EXPECT_LE(dw.cross(s.q_B).norm(), 1e-9 * dw.norm() + 1e-18);
+    // ...and makes the inertial spin s = q_Bᵀ ω_B^BI decay as ṡ = −k s in the true dynamics
+    // (ṡ = q̇_Bᵀ ω_B^BI + q_Bᵀ ω̇_B^BI, with the frame R turning: docs/errata.md).
+    const double spin = tr_spin(a1, c.w_BI);
+    EXPECT_NEAR(a1.q_B_dot.dot(c.w_BI) + a1.q_B.dot(a1.w_BI_dot), -k * spin,
+                1e-9 * (std::fabs(k * spin) + a1.w_BI_dot.norm() * c.w_BI.norm()) + 1e-18)
+        << n;
+    // Without it the inertial spin is not damped (the frame R turns in these cases).
+    EXPECT_GT(std::fabs(a0.q_B_dot.dot(c.w_BI) + a0.q_B.dot(a0.w_BI_dot) + k * spin),
+              1e-6 * std::fabs(k * spin));
   }
 }
 
@@ -477,7 +489,7 @@ TEST(CoreVectorModel, TorqueForRealizesMuInTrueDynamicsPropagated) {
     acs::ReferenceFrameMotion frame;
     const acs::VectorState s = state_at_zero(c, frame);
     const double k = (n % 2 == 0) ? 0.0 : 0.5;  // every other case with spin damping
-    const Vec3 extra = acs::spin_damping_acceleration(s.q_B, s.omega_BR_B, k);
+    const Vec3 extra = acs::spin_damping_acceleration(s, c.w_BI, k);
     const Propagated p{c, acs::torque_for(c.J, c.w_BI, s, c.mu, extra)};
     auto q_of = [&](double t) -> Vec3 { return p.q_B(t); };
     ASSERT_TRUE(near_rel(q_of(0.0), s.q_B, 1e-14));
