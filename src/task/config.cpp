@@ -167,7 +167,7 @@ constexpr TaskRow kRows[] = {
      .field = "torque_limit_B_Nm"},
     {.section = "limits", .key = "spin_damping_per_s", ACS_REAL(controller.spin_damping_per_s),
      .min = 0.0, .max = 100.0, .unit = "1/s", .need = Need::kOptional,
-     .doc = "damping of the spin about q_B, 0 = off (as the paper); k·T <= 0.5",
+     .doc = "damping of the inertial spin q_B·ω_BI about q_B, 0 = off (as the paper); k·T <= 0.5",
      .field = "spin_damping_per_s",
      .dyn_max = [](const TaskConfig& c) { return 0.5 * c.executive.rate_hz; },
      .dyn_max_text = "0.5 · executive.rate_hz"},

@@ -197,13 +197,13 @@ void expect_kept_out(const RogueRun& r) {
   ASSERT_TRUE(dds.contains("security")) << dds.dump();
   EXPECT_EQ(dds["security"]["torques_refused_sender"], 0);
   EXPECT_EQ(dds["security"]["torque_writers_refused"], 0);
-  // No rogue SAFE command taken; a SAFE entry at all is the start-up link loss (the task's
-  // never-received timer, 1 s, when a loaded machine makes the secure start-up slower).
+  // No rogue SAFE command taken: a SAFE entry at all is a link loss (a start-up timeout, the
+  // task's never-received timer of 1 s when a loaded machine makes the secure start-up
+  // slower, latches none).
   EXPECT_EQ(dds["task"]["commands_accepted"], 0);
-  const std::uint64_t losses = dds["task"]["link_losses"].get<std::uint64_t>() +
-                               dds["task"]["startup_timeouts"].get<std::uint64_t>();
+  const std::uint64_t losses = dds["task"]["link_losses"].get<std::uint64_t>();
   EXPECT_EQ(dds["task"]["safe_entries"].get<std::uint64_t>(), losses);
-  EXPECT_LE(losses, 1u);
+  EXPECT_LE(losses + dds["task"]["startup_timeouts"].get<std::uint64_t>(), 1u);
 }
 
 // The secure XML alone (no QoS properties) really loads the plugins and the identity: the
@@ -393,13 +393,13 @@ TEST(SecurityRogue, PermittedWriterThatIsNotTheControllerIsRefusedByThePin) {
   EXPECT_GT(dds["security"]["torques_refused_sender"].get<std::uint64_t>(), 100u) << dds.dump();
   EXPECT_EQ(dds["security"]["torque_writers_refused"], 1);
   EXPECT_GT(dds["security"]["task_commands_refused_sender"].get<std::uint64_t>(), 0u) << dds.dump();
-  // No rogue SAFE command taken; a SAFE entry at all is the start-up link loss (the task's
-  // never-received timer, 1 s, when a loaded machine makes the secure start-up slower).
+  // No rogue SAFE command taken: a SAFE entry at all is a link loss (a start-up timeout, the
+  // task's never-received timer of 1 s when a loaded machine makes the secure start-up
+  // slower, latches none).
   EXPECT_EQ(dds["task"]["commands_accepted"], 0);
-  const std::uint64_t losses = dds["task"]["link_losses"].get<std::uint64_t>() +
-                               dds["task"]["startup_timeouts"].get<std::uint64_t>();
+  const std::uint64_t losses = dds["task"]["link_losses"].get<std::uint64_t>();
   EXPECT_EQ(dds["task"]["safe_entries"].get<std::uint64_t>(), losses);
-  EXPECT_LE(losses, 1u);
+  EXPECT_LE(losses + dds["task"]["startup_timeouts"].get<std::uint64_t>(), 1u);
   EXPECT_NE(r.sim_log.find("refused writer"), std::string::npos) << r.sim_log;
   EXPECT_NE(r.task_log.find("refused writer"), std::string::npos) << r.task_log;
   // The task's last line counts the samples its pin refused (refused_by_pin=N, N > 0).

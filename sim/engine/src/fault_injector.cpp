@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "acs/controller.hpp"  // acs::seconds_from_ns
+
 namespace acs::sim {
 
 namespace {
@@ -196,7 +198,7 @@ void FaultInjectingPort::exchange(const SensorSample& sample, TorqueReply& reply
   const std::uint64_t step = step_++;
 
   if (!outage_done_ && cfg_.outage_at_s >= 0.0 &&
-      static_cast<double>(sample.t_ns) * 1e-9 >= cfg_.outage_at_s) {
+      acs::seconds_from_ns(sample.t_ns) >= cfg_.outage_at_s) {
     outage_done_ = true;
     ++counts_.outages;
     ++counts_.expect_link_losses;
