@@ -1,5 +1,5 @@
 add_subdirectory(core)
-if(ACS_HOSTED)
+if(ACS_BUILD_TASK)
   add_subdirectory(task)
 endif()
 # Every target under src/ is flight code: the rules are applied here, once, to all of them.
