@@ -54,6 +54,9 @@ struct GuidanceParams {
   double station_height_m = 0.0;
   EarthModel earth{};
   double min_range_m = 1000.0;          // closer than this the line of sight is undefined
+  // Ground station: visible when the spacecraft's elevation above the station's geodetic
+  // horizon is at least this (rad; [−5°, 60°]).
+  double elevation_mask_rad = 5.0 * 0.017453292519943295;
 };
 
 struct ControllerParams {
@@ -132,6 +135,12 @@ struct ControllerOutputs {
   Vec3 qhat_B = Vec3::Zero();
   double time_to_go_s = 0.0;            // REORIENT: t1 − t (0 after t1)
   double range_m = 0.0;                 // ground station range
+  // Ground station, whenever navigation was usable (whatever the mode): the spacecraft seen
+  // from the station (guidance.hpp, StationVisibility).
+  bool visibility_valid = false;
+  double elevation_rad = 0.0;
+  double range_rate_m_s = 0.0;
+  bool visible = false;
 };
 
 struct ControllerCounters {
@@ -217,6 +226,7 @@ class Controller {
   ControllerParams p_{};
   Mat3 J_inv_B_ = Mat3::Identity();
   Vec3 s_G_ = Vec3::Zero();
+  Vec3 up_G_ = Vec3::UnitZ();           // the station's geodetic up
   bool configured_ = false;
 
   Mode commanded_ = Mode::kStandby;

@@ -29,6 +29,25 @@ double earth_rotation_angle(double t_s, const EarthModel& earth) noexcept;
 // Corrected (48): r̈_G = −μ r_G/‖r_G‖³ − ω×(ω×r_G) − 2 ω×ṙ_G, ω = ω_G^GI = (0, 0, θ̇).
 Vec3 two_body_accel_rotating(const Vec3& r_G, const Vec3& v_G, const EarthModel& earth) noexcept;
 
+// The spacecraft seen from a ground station: elevation above the station's local geodetic
+// horizon (the plane normal to the ellipsoid's normal n_G at the station), range and range
+// rate. visible: elevation >= the mask.
+struct StationVisibility {
+  double elevation_rad = 0.0;         // asin(n_G · (r_G − s_G) / ‖r_G − s_G‖), in [−π/2, π/2]
+  double range_m = 0.0;               // ‖r_G − s_G‖
+  double range_rate_m_s = 0.0;        // d‖r_G − s_G‖/dt (v_G: velocity relative to G)
+  bool visible = false;
+};
+
+// The ellipsoid's outward unit normal at geodetic latitude/longitude (the station's "up").
+Vec3 geodetic_up(double lat_rad, double lon_rad) noexcept;
+
+// up_G: geodetic_up() of the station at s_G. kZeroVector if the range is below min_range_m
+// (out unchanged), kNonFinite for a non-finite input.
+Status station_visibility(const Vec3& s_G, const Vec3& up_G, const Vec3& r_G, const Vec3& v_G,
+                          double elevation_mask_rad, double min_range_m,
+                          StationVisibility& out) noexcept;
+
 struct GuidanceOutput {
   Quat lambda_RB = Quat::Identity();
   ReferenceFrameMotion frame{};

@@ -42,7 +42,8 @@ const char* telemetry_header() {
          "torque_cmd_B_x,torque_cmd_B_y,torque_cmd_B_z,"
          "q_B_x,q_B_y,q_B_z,"
          "qhat_B_x,qhat_B_y,qhat_B_z,qhat_err_deg,"
-         "mode,status,saturated,clipped,reply_received,time_to_go_s,faults";
+         "mode,status,saturated,clipped,reply_received,time_to_go_s,faults,"
+         "elevation_deg,range_km,range_rate_m_s,visible";
 }
 
 TelemetryWriter::~TelemetryWriter() {
@@ -52,13 +53,14 @@ TelemetryWriter::~TelemetryWriter() {
 }
 
 bool TelemetryWriter::open(const std::string& path, const ActuatorConfig& actuator,
-                           std::string& why) {
+                           bool station, std::string& why) {
   f_ = std::fopen(path.c_str(), "wb");
   if (f_ == nullptr) {
     why = path + ": cannot create: " + std::strerror(errno);
     return false;
   }
   limit_ = actuator.torque_limit_Nm;
+  station_ = station;
   buf_.reserve(1 << 20);
   buf_ = telemetry_header();
   buf_ += '\n';
@@ -99,6 +101,17 @@ void TelemetryWriter::write(const StepRecord& r, std::uint32_t faults) {
   put(b, r.time_to_go_s);
   b += ',';
   put(b, static_cast<std::uint64_t>(faults));
+  if (station_) {  // the truth seen from the station
+    b += ',';
+    put(b, r.elevation_deg);
+    b += ',';
+    put(b, r.range_m * 1e-3);
+    b += ',';
+    put(b, r.range_rate_m_s);
+    b += r.visible ? ",1" : ",0";
+  } else {
+    b += ",,,,";
+  }
   b += '\n';
   ++rows_;
   if (b.size() > (1u << 20) - 1024) {
@@ -159,6 +172,27 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
   j["sim_speed"] = info.wall_s > 0.0 ? json(s.simulated_s / info.wall_s) : json(nullptr);
   j["status"] = info.status;
   j["telemetry_rows"] = info.rows;
+  if (s.station) {
+    json passes = json::array();
+    for (const Summary::Pass& p : s.passes) {
+      passes.push_back({{"aos_s", p.aos_in_run ? json(p.aos_s) : json(nullptr)},
+                        {"los_s", p.los_in_run ? json(p.los_s) : json(nullptr)},
+                        {"first_visible_s", p.aos_s},
+                        {"last_visible_s", p.los_s},
+                        {"max_elevation_deg", p.max_elevation_deg},
+                        {"worst_psi_deg", p.worst_psi_deg},
+                        {"worst_psi_t_s", p.worst_psi_t_s}});
+    }
+    j["visibility"] = {
+        {"elevation_mask_deg", c.target.elevation_mask_rad * kRadToDeg},
+        {"max_elevation_deg", s.max_elevation_deg},
+        {"max_elevation_t_s", s.max_elevation_t_s},
+        {"visible_s", s.visible_s},
+        {"passes", passes},
+        {"note", s.passes.empty() ? "no pass above the mask in the run: the station is below its "
+                                    "horizon throughout (the pointing goes through the Earth)"
+                                  : ""}};
+  }
   j["sensors"] = {
       {"samples", sensors.samples},
       {"gyro_dropouts", sensors.gyro_dropouts},
@@ -221,6 +255,12 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
       t["last_command_status"] = acs::to_string(static_cast<acs::Status>(d.task_last_command_status));
       t["sample_writers_alive"] = d.task_sample_writers_alive;
       t["commands_refused_sender"] = d.task_commands_refused_sender;
+      if (d.task_visibility_valid) {  // the controller's own view of the station
+        t["visibility"] = {{"visible", d.task_visible},
+                           {"elevation_deg", d.task_elevation_deg},
+                           {"range_m", d.task_range_m},
+                           {"range_rate_m_s", d.task_range_rate_m_s}};
+      }
       dds["task"] = t;
     } else {
       dds["task"] = nullptr;

@@ -25,7 +25,9 @@ class TelemetryWriter {
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
   ~TelemetryWriter();
 
-  bool open(const std::string& path, const ActuatorConfig& actuator, std::string& why);
+  // station: the target is a ground station (its visibility columns are filled, else empty).
+  bool open(const std::string& path, const ActuatorConfig& actuator, bool station,
+            std::string& why);
   // faults: the step's fault-injection bits (acs_sim/fault_injector.hpp), 0 without.
   void write(const StepRecord& r, std::uint32_t faults = 0);
   bool close(std::string& why);  // flushes; false on a write error
@@ -38,6 +40,7 @@ class TelemetryWriter {
   Vec3 limit_ = Vec3::Constant(kDefaultTorqueLimitNm);
   std::uint64_t rows_ = 0;
   bool write_error_ = false;
+  bool station_ = false;
 };
 
 // One ModeCommand as the task acknowledged it (DDS modes).
@@ -86,6 +89,12 @@ struct DdsInfo {
   std::uint64_t task_last_command_counter = 0;
   std::uint8_t task_last_command_status = 0;
   std::uint32_t task_sample_writers_alive = 0;
+  // The controller's own view of the station in its last health (visibility_valid).
+  bool task_visibility_valid = false;
+  bool task_visible = false;
+  double task_elevation_deg = 0.0;
+  double task_range_m = 0.0;
+  double task_range_rate_m_s = 0.0;
   // DDS Security profile (acs_sim --security): what the writer pins refused.
   bool secure = false;
   std::string pinned_controller_prefix;          // GUID prefix bytes 0..5, hex

@@ -84,6 +84,11 @@ void fill_dds_info(const DdsPortStats& st, double wall_s, DdsInfo& d) {
     d.task_last_command_counter = h.last_command_counter;
     d.task_last_command_status = h.last_command_status;
     d.task_sample_writers_alive = h.sample_writers_alive;
+    d.task_visibility_valid = h.visibility_valid;
+    d.task_visible = h.visible;
+    d.task_elevation_deg = h.elevation_rad * 57.29577951308232;
+    d.task_range_m = h.range_m;
+    d.task_range_rate_m_s = h.range_rate_m_s;
     d.task_commands_refused_sender = h.commands_refused_sender;
   }
   d.torques_refused_sender = st.torques_refused;

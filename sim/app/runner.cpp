@@ -118,7 +118,8 @@ int prepare_run(const Options& o, const ScenarioSpec& spec, ControllerPort& port
                  o.out_dir.c_str(), ec.message().c_str());
     return kExitRuntime;
   }
-  if (!st.csv.open(o.out_dir + "/telemetry.csv", spec.sim.actuator, error)) {
+  if (!st.csv.open(o.out_dir + "/telemetry.csv", spec.sim.actuator,
+                   spec.sim.target.kind == TargetSpec::Kind::kGroundStation, error)) {
     std::fprintf(stderr, "acs_sim: %s\n", error.c_str());
     return kExitRuntime;
   }

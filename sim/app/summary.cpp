@@ -69,6 +69,23 @@ void print_summary(const ScenarioSpec& spec, const Summary& s, const RunInfo& in
   std::printf("  terminal err  %s\n",
               s.has_terminal ? fmt("%.3e deg at t1", s.terminal_error_deg).c_str()
                              : "none (no REORIENT ending in the run)");
+  if (s.station) {
+    const double mask = spec.sim.target.elevation_mask_rad * 180.0 / 3.14159265358979323846;
+    if (s.passes.empty()) {
+      std::printf("  visibility    no pass above %.1f deg: the station is below its horizon "
+                  "throughout (max elevation %.1f deg at %.0f s)\n",
+                  mask, s.max_elevation_deg, s.max_elevation_t_s);
+    } else {
+      std::printf("  visibility    %zu pass(es) above %.1f deg, %.0f s visible, max elevation "
+                  "%.1f deg\n", s.passes.size(), mask, s.visible_s, s.max_elevation_deg);
+      for (const Summary::Pass& p : s.passes) {
+        std::printf("    pass        %s %.1f s .. %s %.1f s, max elevation %.1f deg, worst psi "
+                    "%.3e deg at %.1f s\n", p.aos_in_run ? "AOS" : "visible from", p.aos_s,
+                    p.los_in_run ? "LOS" : "still visible at", p.los_s, p.max_elevation_deg,
+                    p.worst_psi_deg, p.worst_psi_t_s);
+      }
+    }
+  }
   if (s.commands_refused > 0 && !info.dds.present) {
     std::printf("  commands      %llu refused by the controller\n", ull(s.commands_refused));
   }

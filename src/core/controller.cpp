@@ -134,6 +134,11 @@ ValidationResult validate(const ControllerParams& p) noexcept {
   if (!(g.min_range_m >= 1.0 && g.min_range_m <= 1e5)) {
     return bad(Status::kBadLimit, "guidance.min_range_m");
   }
+  // [−5°, 60°]: below the horizon a little (a station on a mountain), at most a steep cone.
+  if (!(g.elevation_mask_rad >= -5.0 * kPi / 180.0 * (1.0 + 1e-12) &&
+        g.elevation_mask_rad <= 60.0 * kPi / 180.0 * (1.0 + 1e-12))) {
+    return bad(Status::kBadGuidance, "guidance.elevation_mask_rad");
+  }
 
   const PlannerLimits& pl = p.planner;
   if (!(positive(pl.delta_min) && pl.delta_min < 1.0)) {
@@ -184,6 +189,7 @@ ValidationResult Controller::configure(const ControllerParams& params) noexcept 
   J_inv_B_ = p_.J_B.inverse();
   s_G_ = geodetic_to_ecef(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad,
                           p_.guidance.station_height_m);
+  up_G_ = geodetic_up(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad);
   configured_ = true;
   reset_state();
   counters_ = ControllerCounters{};
@@ -410,6 +416,17 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
 
   Sanitized s;
   sanitize(in, s);
+  if (p_.guidance.kind == GuidanceKind::kGroundStation && s.nav_ok) {
+    StationVisibility vis;
+    if (station_visibility(s_G_, up_G_, s.r_G_m, s.v_G_m_s, p_.guidance.elevation_mask_rad,
+                           p_.guidance.min_range_m, vis) == Status::kOk) {
+      out.visibility_valid = true;
+      out.range_m = vis.range_m;
+      out.elevation_rad = vis.elevation_rad;
+      out.range_rate_m_s = vis.range_rate_m_s;
+      out.visible = vis.visible;
+    }
+  }
 
   VectorState vs;
   double range_m = 0.0;

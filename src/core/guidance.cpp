@@ -16,6 +16,33 @@ Vec3 geodetic_to_ecef(double lat_rad, double lon_rad, double height_m) noexcept 
               (n * (1.0 - e2) + height_m) * sl);
 }
 
+Vec3 geodetic_up(double lat_rad, double lon_rad) noexcept {
+  const double cl = std::cos(lat_rad);
+  return Vec3(cl * std::cos(lon_rad), cl * std::sin(lon_rad), std::sin(lat_rad));
+}
+
+Status station_visibility(const Vec3& s_G, const Vec3& up_G, const Vec3& r_G, const Vec3& v_G,
+                          double elevation_mask_rad, double min_range_m,
+                          StationVisibility& out) noexcept {
+  if (!all_finite(s_G, up_G, r_G) || !all_finite(v_G) || !std::isfinite(elevation_mask_rad)) {
+    return Status::kNonFinite;
+  }
+  const Vec3 los_G = r_G - s_G;  // station → spacecraft
+  const double range = los_G.norm();
+  if (!std::isfinite(range)) {
+    return Status::kNonFinite;  // finite inputs whose difference overflows
+  }
+  if (!(range >= min_range_m)) {
+    return Status::kZeroVector;  // no direction to speak of (never divides by ~0)
+  }
+  const double sin_el = std::fmin(1.0, std::fmax(-1.0, up_G.dot(los_G) / range));
+  out.elevation_rad = std::asin(sin_el);
+  out.range_m = range;
+  out.range_rate_m_s = los_G.dot(v_G) / range;
+  out.visible = out.elevation_rad >= elevation_mask_rad;
+  return Status::kOk;
+}
+
 double earth_rotation_angle(double t_s, const EarthModel& earth) noexcept {
   return earth.theta0_rad + earth.rate_rad_s * t_s;
 }

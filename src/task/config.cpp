@@ -210,6 +210,10 @@ constexpr TaskRow kRows[] = {
      .min = 1.0, .max = 1e5, .unit = "m", .need = Need::kOptional,
      .doc = "closer than this the line of sight is undefined; below any orbit's altitude",
      .field = "guidance.min_range_m"},
+    {.section = "guidance", .key = "elevation_mask_deg", ACS_DEG(controller.guidance.elevation_mask_rad),
+     .min = -5.0, .max = 60.0, .unit = "deg", .need = Need::kOptional,
+     .doc = "ground station: visible at or above this elevation over the local geodetic horizon",
+     .field = "guidance.elevation_mask_rad"},
     {.section = "guidance", .key = "use_measured_q_B", ACS_BOOL(controller.use_measured_q_B),
      .need = Need::kOptional, .doc = "q_B from the direction sensor instead of navigation and attitude"},
     // [planner]

@@ -276,6 +276,13 @@ void Executive::publish_health() noexcept {
   h.refused_by_pin = bus_->refused_by_pin();
   h.psi_rad = out_.psi_rad;
   h.time_to_go_s = out_.time_to_go_s;
+  if (out_.visibility_valid) {  // else the last known, flagged as such by visibility_valid
+    h.visible = out_.visible;
+    h.elevation_rad = out_.elevation_rad;
+    h.range_m = out_.range_m;
+    h.range_rate_m_s = out_.range_rate_m_s;
+  }
+  h.visibility_valid = out_.visibility_valid;
   if (!bus_->write_health(h)) {
     ++health_.publish_errors;
   }

@@ -124,6 +124,11 @@ acs_msg_ControllerHealth to_idl(const ControllerHealthMsg& h) noexcept {
   m.link_ok = h.task.link_ok;
   m.psi_rad = h.psi_rad;
   m.time_to_go_s = h.time_to_go_s;
+  m.visibility_valid = h.visibility_valid;
+  m.visible = h.visible;
+  m.elevation_rad = h.elevation_rad;
+  m.range_m = h.range_m;
+  m.range_rate_m_s = h.range_rate_m_s;
   m.commands_refused_sender = h.refused_by_pin;
   return m;
 }
@@ -146,6 +151,11 @@ ControllerHealthMsg from_idl(const acs_msg_ControllerHealth& m) noexcept {
   h.task.link_ok = m.link_ok;
   h.psi_rad = m.psi_rad;
   h.time_to_go_s = m.time_to_go_s;
+  h.visibility_valid = m.visibility_valid;
+  h.visible = m.visible;
+  h.elevation_rad = m.elevation_rad;
+  h.range_m = m.range_m;
+  h.range_rate_m_s = m.range_rate_m_s;
   h.refused_by_pin = m.commands_refused_sender;
   return h;
 }

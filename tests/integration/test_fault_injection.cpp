@@ -352,6 +352,15 @@ TEST(FaultInjection, SimulatorRestartGivesTheSameRun) {
   EXPECT_EQ(s2.at("dds").at("task").at("samples_received").get<std::uint64_t>(), 2 * a.rows.size());
   EXPECT_EQ(s2.at("dds").at("task").at("samples_out_of_order").get<std::uint64_t>(), 0u);
   EXPECT_EQ(s2.at("dds").at("task").at("link_losses").get<std::uint64_t>(), 0u);
+  // The controller's own view of the station in its last health (navigation, the core's
+  // geodetic horizon) against the simulator's truth at the last step (GeographicLib's).
+  const json& tv = s2.at("dds").at("task").at("visibility");
+  const std::vector<std::string>& last = b.rows.back();
+  const double el_truth = std::stod(last.at(static_cast<std::size_t>(b.col("elevation_deg"))));
+  EXPECT_NEAR(tv.at("elevation_deg").get<double>(), el_truth, 1e-6);
+  EXPECT_EQ(tv.at("visible").get<bool>(), last.at(static_cast<std::size_t>(b.col("visible"))) == "1");
+  EXPECT_NEAR(tv.at("range_m").get<double>() * 1e-3,
+              std::stod(last.at(static_cast<std::size_t>(b.col("range_km")))), 1e-6);
 }
 
 // The task process killed and started again while the simulator runs in real time: the

@@ -143,6 +143,60 @@ TEST(AcsSimCli, Example1PointsTheAntenna) {
   EXPECT_NE(csv[1].find(",,,,STABILIZE,ok,0,"), std::string::npos) << csv[1];  // no q̂_B
   EXPECT_EQ(csv.back().rfind("15000,1500,", 0), 0u) << csv.back();
   expect_plots(d / "ex1");
+  // The paper's geometry is below the station's horizon for the whole run (issue 13): no pass,
+  // elevation −7.7° at t0 (the core's own StationVisibility gives the same, test_core_guidance).
+  const json& v = s["visibility"];
+  ASSERT_TRUE(v.is_object()) << s.dump();
+  EXPECT_TRUE(v["passes"].empty());
+  EXPECT_EQ(v["visible_s"].get<double>(), 0.0);
+  EXPECT_NEAR(v["max_elevation_deg"].get<double>(), -7.7, 0.05);
+  EXPECT_EQ(v["max_elevation_t_s"].get<double>(), 0.0);
+  EXPECT_NE(v["note"].get<std::string>().find("no pass"), std::string::npos);
+  EXPECT_NE(h.find(",elevation_deg,range_km,range_rate_m_s,visible"), std::string::npos) << h;
+}
+
+// Six hours of Example 1's orbit bring the station into view: every pass has AOS before LOS,
+// rises above the mask, and the telemetry's visible column says so at each row.
+TEST(AcsSimCli, PassesAreFoundAndMatchTheTelemetry) {
+  const fs::path d = temp_dir();
+  const Outcome r = run({"--scenario", kScenarios + "/example1.toml", "--out", "long", "--quiet",
+                         "--no-plots", "--duration", "21600"}, d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json s = summary(d / "long");
+  const json& v = s["visibility"];
+  ASSERT_FALSE(v["passes"].empty()) << v.dump();
+  const double mask = v["elevation_mask_deg"].get<double>();
+  EXPECT_EQ(mask, 5.0);
+  double visible_s = 0.0;
+  for (const json& p : v["passes"]) {
+    EXPECT_LT(p["first_visible_s"].get<double>(), p["last_visible_s"].get<double>()) << p.dump();
+    EXPECT_GE(p["max_elevation_deg"].get<double>(), mask) << p.dump();
+    EXPECT_LE(p["max_elevation_deg"].get<double>(), 90.0) << p.dump();
+    visible_s += p["last_visible_s"].get<double>() - p["first_visible_s"].get<double>() + 0.1;
+  }
+  EXPECT_NEAR(v["visible_s"].get<double>(), visible_s, 1e-6);
+  const std::vector<std::string> csv = lines_of(slurp(d / "long" / "telemetry.csv"));
+  ASSERT_EQ(csv.size(), 216001u + 1u);
+  // Columns from the end: ..., elevation_deg, range_km, range_rate_m_s, visible.
+  std::size_t rows_visible = 0;
+  double prev_range_km = 0.0, prev_rate = 0.0;
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const std::string& line = csv[i];
+    const std::size_t c3 = line.rfind(','), c2 = line.rfind(',', c3 - 1),
+                      c1 = line.rfind(',', c2 - 1), c0 = line.rfind(',', c1 - 1);
+    const double el = std::stod(line.substr(c0 + 1, c1 - c0 - 1));
+    const double range_km = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+    const double rate = std::stod(line.substr(c2 + 1, c3 - c2 - 1));
+    const bool vis = line.substr(c3 + 1) == "1";
+    ASSERT_EQ(vis, el >= mask) << line;
+    rows_visible += vis ? 1 : 0;
+    if (i > 1) {  // the range rate is the derivative of the range (trapezoid over 0.1 s)
+      EXPECT_NEAR((range_km - prev_range_km) * 1e3 / 0.1, 0.5 * (rate + prev_rate), 0.5) << line;
+    }
+    prev_range_km = range_km;
+    prev_rate = rate;
+  }
+  EXPECT_NEAR(static_cast<double>(rows_visible) * 0.1, v["visible_s"].get<double>(), 1e-6);
 }
 
 TEST(AcsSimCli, Example2ReachesTheTerminalDirection) {
@@ -165,7 +219,12 @@ TEST(AcsSimCli, Example2ReachesTheTerminalDirection) {
   const std::vector<std::string> csv = lines_of(slurp(d / "ex2" / "telemetry.csv"));
   ASSERT_EQ(csv.size(), 15002u);
   EXPECT_NE(csv[5001].find("REORIENT"), std::string::npos) << csv[5001];  // t = 500 s
-  EXPECT_EQ(csv[5001].find(",,"), std::string::npos) << csv[5001];
+  // Every field is filled but the four visibility columns at the end (an inertial target).
+  const std::string& row = csv[5001];
+  ASSERT_GT(row.size(), 4u);
+  EXPECT_EQ(row.substr(row.size() - 4), ",,,,") << row;
+  EXPECT_EQ(row.substr(0, row.size() - 4).find(",,"), std::string::npos) << row;
+  EXPECT_FALSE(s.contains("visibility")) << "no station, no visibility";
   expect_plots(d / "ex2");
 }
 

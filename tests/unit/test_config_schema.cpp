@@ -269,6 +269,8 @@ TEST(ConfigBounds, AnglesAndRangesArePhysical) {  // item 11
                  "guidance.theta0_deg", "theta0_deg = 361.0");
   expect_refused(edit(base_config(), "min_range_m = 1000.0", "min_range_m = 1e9"),
                  "guidance.min_range_m", "min_range_m = 1e9");
+  expect_refused(edit(base_config(), "elevation_mask_deg = 5.0", "elevation_mask_deg = 75.0"),
+                 "guidance.elevation_mask_deg", "elevation_mask_deg = 75.0");
 }
 
 TEST(ConfigBounds, DomainWithinTheSecurityPermissions) {  // item 13
@@ -347,6 +349,15 @@ TEST(ConfigBounds, ValidateAgreesWithTheTable) {
   rejects([](ControllerParams& p) { p.guidance.min_range_m = 1e9; }, "guidance.min_range_m");
   rejects([](ControllerParams& p) { p.guidance.min_range_m = 0.5; }, "guidance.min_range_m");
   rejects([](ControllerParams& p) { p.guidance.min_range_m = 1e5; }, "guidance.min_range_m", false);
+  {
+    const double d = 3.14159265358979323846 / 180.0;
+    rejects([d](ControllerParams& p) { p.guidance.elevation_mask_rad = 61.0 * d; },
+            "guidance.elevation_mask_rad");
+    rejects([d](ControllerParams& p) { p.guidance.elevation_mask_rad = -6.0 * d; },
+            "guidance.elevation_mask_rad");
+    rejects([d](ControllerParams& p) { p.guidance.elevation_mask_rad = 60.0 * d; },
+            "guidance.elevation_mask_rad", false);
+  }
   // The table states the same bounds.
   auto row = [](const char* field) { return acs::task::task_config_row_for_field(field); };
   EXPECT_EQ(row("J_B")->min, 1e-4);

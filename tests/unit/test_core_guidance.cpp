@@ -5,9 +5,11 @@
 // differentiated numerically.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -277,6 +279,117 @@ TEST(CoreGuidance, GroundStationRejectsBadInputsAndLeavesOutputUntouched) {
               Status::kZeroVector);
     EXPECT_TRUE(untouched(o));
   }
+}
+
+// ---- Visibility from the station ------------------------------------------------------------
+// The independent side: the station's east-north-up axes written out, elevation as
+// atan2(up, horizontal) (not the asin of the code), range rate by central differences.
+struct Enu {
+  Vec3 e, n, u;
+};
+Enu enu(double lat, double lon) {
+  return {Vec3(-std::sin(lon), std::cos(lon), 0.0),
+          Vec3(-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat)),
+          Vec3(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat))};
+}
+double elevation_enu(const Enu& f, const Vec3& d) {
+  return std::atan2(f.u.dot(d), std::hypot(f.e.dot(d), f.n.dot(d)));
+}
+
+TEST(CoreGuidance, StationVisibilityMatchesTheLocalHorizonFrame) {
+  std::mt19937_64 g(0x5eed3101);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double mask = 5.0 * kPi / 180.0;
+  for (int k = 0; k < 200; ++k) {
+    const double lat = 0.5 * kPi * U(g) * 0.999, lon = kPi * U(g), h = 2000.0 * (U(g) + 1.0);
+    const Vec3 s = acs::geodetic_to_ecef(lat, lon, h);
+    const Vec3 up = acs::geodetic_up(lat, lon);
+    const Enu f = enu(lat, lon);
+    ASSERT_NEAR((up - f.u).norm(), 0.0, 1e-15);
+    // A spacecraft 400–8000 km from the station in any direction, at orbital speeds.
+    const Vec3 dir = Vec3(U(g), U(g), U(g)).normalized();
+    const Vec3 r = s + (400e3 + 3.8e6 * (U(g) + 1.0)) * dir;
+    const Vec3 v = 7.5e3 * Vec3(U(g), U(g), U(g)).normalized();
+    acs::StationVisibility vis;
+    ASSERT_EQ(acs::station_visibility(s, up, r, v, mask, 1000.0, vis), Status::kOk);
+    const double el = elevation_enu(f, r - s);
+    EXPECT_NEAR(vis.elevation_rad, el, 1e-12) << k;
+    EXPECT_NEAR(vis.range_m, (r - s).norm(), 1e-6);
+    EXPECT_EQ(vis.visible, el >= mask) << k;
+    const double dt = 1e-3;
+    const double rate_fd = ((r + v * dt - s).norm() - (r - v * dt - s).norm()) / (2.0 * dt);
+    EXPECT_NEAR(vis.range_rate_m_s, rate_fd, 1e-4) << k;
+  }
+  // Straight up the ellipsoid normal (not the geocentric radius): 90° exactly, closing speed.
+  const double lat = 45.0 * kPi / 180.0, lon = 60.0 * kPi / 180.0;
+  const Vec3 s = acs::geodetic_to_ecef(lat, lon, 0.0);
+  const Vec3 up = acs::geodetic_up(lat, lon);
+  acs::StationVisibility vis;
+  ASSERT_EQ(acs::station_visibility(s, up, s + 550e3 * up, -100.0 * up, mask, 1000.0, vis),
+            Status::kOk);
+  EXPECT_NEAR(vis.elevation_rad, 0.5 * kPi, 1e-7);
+  EXPECT_NEAR(vis.range_m, 550e3, 1e-6);
+  EXPECT_NEAR(vis.range_rate_m_s, -100.0, 1e-9);
+  EXPECT_TRUE(vis.visible);
+  // On the horizon plane: elevation 0, below a 5° mask, above a −5° one.
+  const Enu f = enu(lat, lon);
+  ASSERT_EQ(acs::station_visibility(s, up, s + 2000e3 * f.e, Vec3::Zero(), mask, 1000.0, vis),
+            Status::kOk);
+  EXPECT_NEAR(vis.elevation_rad, 0.0, 1e-12);
+  EXPECT_FALSE(vis.visible);
+  ASSERT_EQ(acs::station_visibility(s, up, s + 2000e3 * f.e, Vec3::Zero(), -mask, 1000.0, vis),
+            Status::kOk);
+  EXPECT_TRUE(vis.visible);
+}
+
+TEST(CoreGuidance, StationVisibilityRefusesBadInputsAndLeavesOutputUntouched) {
+  const Vec3 s = station_G();
+  const Vec3 up = acs::geodetic_up(kPi / 4, kPi / 3);
+  acs::StationVisibility vis;
+  vis.elevation_rad = 0.123;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(acs::station_visibility(s, up, Vec3(nan, 0, 0), Vec3::Zero(), 0.0, 1000.0, vis),
+            Status::kNonFinite);
+  EXPECT_EQ(acs::station_visibility(s, up, s + Vec3(7e6, 0, 0), Vec3(0, nan, 0), 0.0, 1000.0, vis),
+            Status::kNonFinite);
+  EXPECT_EQ(acs::station_visibility(s, up, s + Vec3(7e6, 0, 0), Vec3::Zero(), nan, 1000.0, vis),
+            Status::kNonFinite);
+  EXPECT_EQ(acs::station_visibility(s, up, s + Vec3(10, 0, 0), Vec3::Zero(), 0.0, 1000.0, vis),
+            Status::kZeroVector);  // closer than min_range_m: no direction, no division
+  EXPECT_EQ(acs::station_visibility(s, up, s, Vec3::Zero(), 0.0, 1000.0, vis), Status::kZeroVector);
+  EXPECT_EQ(vis.elevation_rad, 0.123);
+  // Overflowing but finite: no NaN out.
+  ASSERT_EQ(acs::station_visibility(s, up, Vec3(1e300, 1e300, 1e300), Vec3::Zero(), 0.0, 1000.0, vis),
+            Status::kNonFinite);
+}
+
+// Example 1's geometry (θ(t0) = 0, the station at 45° N 60° E) is below the station's horizon
+// for the whole run: −7.7° at t0 and −55.9° at 1500 s, at 3 972 and 11 350 km (the figures of
+// an independent audit, issue 13), so its antenna points through the Earth.
+TEST(CoreGuidance, ExampleOnesStationIsBelowTheHorizonThroughoutTheRun) {
+  const Vec3 s = station_G();
+  const Vec3 up = acs::geodetic_up(kPi / 4, kPi / 3);
+  double max_el = -kPi;
+  for (int t = 0; t <= 1500; t += 10) {
+    const RV g = to_greenwich(orbit().at(t), t);
+    acs::StationVisibility vis;
+    ASSERT_EQ(acs::station_visibility(s, up, g.r, g.v, 0.0, 1000.0, vis), Status::kOk);
+    EXPECT_FALSE(vis.visible) << t;
+    max_el = std::max(max_el, vis.elevation_rad);
+    if (t == 0 || t == 1500) {
+      std::printf("t = %4d s: elevation %.3f deg, range %.1f km, range rate %.1f m/s\n", t,
+                  vis.elevation_rad * 180.0 / kPi, vis.range_m * 1e-3, vis.range_rate_m_s);
+    }
+    if (t == 0) {
+      EXPECT_NEAR(vis.elevation_rad * 180.0 / kPi, -7.7, 0.05);
+      EXPECT_NEAR(vis.range_m * 1e-3, 3972.0, 1.0);
+    }
+    if (t == 1500) {
+      EXPECT_NEAR(vis.elevation_rad * 180.0 / kPi, -55.9, 0.05);
+      EXPECT_NEAR(vis.range_m * 1e-3, 11350.0, 1.0);
+    }
+  }
+  EXPECT_LT(max_el, 0.0);
 }
 
 TEST(CoreGuidance, InertialGuidanceIsTheIdentityFrame) {

@@ -87,6 +87,12 @@ struct ControllerHealthMsg {
   std::uint64_t refused_by_pin = 0;  // secure profile: refused because not the pinned writer
   double psi_rad = 0.0;
   double time_to_go_s = 0.0;
+  // Ground station, from the last cycle with usable navigation (visibility_valid).
+  bool visibility_valid = false;
+  bool visible = false;
+  double elevation_rad = 0.0;
+  double range_m = 0.0;
+  double range_rate_m_s = 0.0;
 };
 
 template <typename T>

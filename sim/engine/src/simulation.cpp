@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace acs::sim {
 
@@ -80,10 +81,12 @@ bool Simulation::configure(const SimulationConfig& c, ControllerPort& port, std:
     double x = 0.0;
     double y = 0.0;
     double z = 0.0;
+    std::vector<double> m(9);  // local east-north-up axes in G, row-major (columns e, n, u)
     GeographicLib::Geocentric::WGS84().Forward(c.target.lat_rad * kRadToDeg,
                                                c.target.lon_rad * kRadToDeg, c.target.height_m,
-                                               x, y, z);
+                                               x, y, z, m);
     station_G_m_ = Vec3(x, y, z);
+    enu_to_G_ << m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8];
   }
   goal_B_ = c.e_B;
   next_command_ = 0;
@@ -91,6 +94,8 @@ bool Simulation::configure(const SimulationConfig& c, ControllerPort& port, std:
   total_steps_ = static_cast<std::uint64_t>(std::llround(c.duration_s / c.control_period_s)) + 1;
   acc_ = Summary{};
   acc_.scenario = c.name;
+  acc_.station = c.target.kind == TargetSpec::Kind::kGroundStation;
+  was_visible_ = false;
   psi0_set_ = false;
   last_above_s_ = -1.0;
   terminal_pending_ = false;
@@ -157,6 +162,15 @@ const StepRecord& Simulation::step() {
   rec_.status = reply.status;
   rec_.saturated = reply.saturated;
   rec_.time_to_go_s = reply.time_to_go_s;
+  if (acc_.station) {
+    const Vec3 d_G = tr.r_G_m - station_G_m_;  // station → spacecraft
+    const Vec3 enu = enu_to_G_.transpose() * d_G;
+    rec_.range_m = d_G.norm();
+    rec_.elevation_deg = std::atan2(enu.z(), std::hypot(enu.x(), enu.y())) * kRadToDeg;
+    rec_.range_rate_m_s = rec_.range_m > 0.0 ? d_G.dot(tr.v_G_m_s) / rec_.range_m : 0.0;
+    rec_.visible = rec_.elevation_deg >= config_.target.elevation_mask_rad * kRadToDeg;
+    note_visibility(t);
+  }
 
   // Summary
   if (!psi0_set_) {
@@ -187,6 +201,34 @@ const StepRecord& Simulation::step() {
   }
   ++step_;
   return rec_;
+}
+
+void Simulation::note_visibility(double t) {
+  if (rec_.elevation_deg > acc_.max_elevation_deg) {
+    acc_.max_elevation_deg = rec_.elevation_deg;
+    acc_.max_elevation_t_s = t;
+  }
+  if (!rec_.visible) {
+    was_visible_ = false;
+    return;
+  }
+  if (!was_visible_) {
+    Summary::Pass p;
+    p.aos_s = t;
+    p.aos_in_run = step_ > 0;
+    p.worst_psi_t_s = t;
+    acc_.passes.push_back(p);
+  }
+  was_visible_ = true;
+  Summary::Pass& p = acc_.passes.back();
+  p.los_s = t;
+  p.los_in_run = step_ + 1 < total_steps_;
+  p.max_elevation_deg = std::fmax(p.max_elevation_deg, rec_.elevation_deg);
+  if (rec_.psi_deg > p.worst_psi_deg) {
+    p.worst_psi_deg = rec_.psi_deg;
+    p.worst_psi_t_s = t;
+  }
+  acc_.visible_s += config_.control_period_s;
 }
 
 Summary Simulation::summary() const {

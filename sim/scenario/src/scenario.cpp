@@ -210,6 +210,10 @@ const Row kRows[] = {
     {.section = "target", .key = "height_m", ACS_REAL(spec.sim.target.height_m), .min = -1e4,
      .max = 1e5, .unit = "m", .need = Need::kConditional,
      .doc = "height above the ellipsoid (ground_station only, optional)"},
+    {.section = "target", .key = "elevation_mask_deg", ACS_DEG(spec.sim.target.elevation_mask_rad),
+     .min = -5.0, .max = 60.0, .unit = "deg", .need = Need::kConditional,
+     .doc = "visible at or above this elevation over the station's geodetic horizon: the "
+            "summary's passes (ground_station only, optional; 5)"},
     {.section = "target", .key = "q_I", ACS_VEC3(spec.sim.target.q_I, Kind::kUnitVec3),
      .need = Need::kConditional, .doc = "direction in I (inertial_direction only, required)"},
     // [vehicle]
@@ -774,7 +778,7 @@ void read_target(Context& x) {
     tg.require("lat_deg");
     tg.require("lon_deg");
   } else {
-    for (const char* k : {"lat_deg", "lon_deg", "height_m"}) {
+    for (const char* k : {"lat_deg", "lon_deg", "height_m", "elevation_mask_deg"}) {
       tg.forbid(k, "only for kind = \"ground_station\"");
     }
     tg.require("q_I");

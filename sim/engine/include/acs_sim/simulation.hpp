@@ -21,6 +21,7 @@ struct TargetSpec {
   double lat_rad = 0.0;            // geodetic, WGS84 (GeographicLib)
   double lon_rad = 0.0;
   double height_m = 0.0;
+  double elevation_mask_rad = 5.0 * 0.017453292519943295;  // visible at or above (truth)
   Vec3 q_I = Vec3::UnitX();        // inertial direction (unit)
 };
 
@@ -61,6 +62,12 @@ struct StepRecord {
   std::uint8_t status = 0;
   bool saturated = false;
   double time_to_go_s = 0.0;
+  // Ground station, truth: the spacecraft seen from the station (GeographicLib's local
+  // east-north-up frame at the station).
+  double elevation_deg = 0.0;
+  double range_m = 0.0;
+  double range_rate_m_s = 0.0;
+  bool visible = false;
   SensorSample sample{};
 };
 
@@ -80,6 +87,22 @@ struct Summary {
   std::uint64_t commands_refused = 0;
   std::uint64_t actuator_timeouts = 0;
   double simulated_s = 0.0;         // the caller measures the wall time
+  // Ground station (truth): the passes above the scenario's elevation mask in the run. A run
+  // without one is no error; the summary says so (passes empty).
+  bool station = false;
+  double max_elevation_deg = -90.0;
+  double max_elevation_t_s = 0.0;
+  double visible_s = 0.0;           // time above the mask (steps × control period)
+  struct Pass {
+    double aos_s = 0.0;             // first step visible (the run's start if visible then)
+    double los_s = 0.0;             // last step visible
+    double max_elevation_deg = -90.0;
+    double worst_psi_deg = 0.0;     // Ψ over the visible steps
+    double worst_psi_t_s = 0.0;
+    bool aos_in_run = true;         // false: already visible at the run's start
+    bool los_in_run = true;         // false: still visible at the run's end
+  };
+  std::vector<Pass> passes;
 };
 
 class Simulation {
@@ -100,6 +123,7 @@ class Simulation {
 
  private:
   TruthSnapshot truth() const;
+  void note_visibility(double t);  // rec_'s visibility into the summary's passes
 
   SimulationConfig config_{};
   ControllerPort* port_ = nullptr;
@@ -107,6 +131,8 @@ class Simulation {
   SensorSuite sensors_{};
   Actuator actuator_{};
   Vec3 station_G_m_ = Vec3::Zero();
+  Mat3 enu_to_G_ = Mat3::Identity();  // the station's east-north-up axes (columns) in G
+  bool was_visible_ = false;
   Vec3 goal_B_ = Vec3::UnitZ();
   std::size_t next_command_ = 0;
   std::uint64_t step_ = 0;
