@@ -478,6 +478,15 @@ bool DdsIo::write_sample(const acs_msg_SensorSample& s) noexcept {
   return sample_writer_ > 0 && dds_write(sample_writer_, &s) == DDS_RETCODE_OK;
 }
 namespace {
+// The readers a writer has matched (its own side of discovery); 0 for no writer or an error.
+std::uint32_t readers_matched(dds_entity_t writer) noexcept {
+  dds_publication_matched_status_t st;
+  if (writer <= 0 || dds_get_publication_matched_status(writer, &st) != DDS_RETCODE_OK) {
+    return 0;
+  }
+  return st.current_count;
+}
+
 // A writer on `like`'s topic with `like`'s QoS (init time: allocates); 0 on failure.
 dds_entity_t writer_like(dds_entity_t participant, dds_entity_t like) noexcept {
   dds_qos_t* q = dds_create_qos();
@@ -504,12 +513,7 @@ bool DdsIo::open_second_torque_writer() noexcept {
   return second_torque_writer_ > 0;
 }
 std::uint32_t DdsIo::second_sample_writer_matched() const noexcept {
-  dds_publication_matched_status_t st;
-  if (second_sample_writer_ <= 0 ||
-      dds_get_publication_matched_status(second_sample_writer_, &st) != DDS_RETCODE_OK) {
-    return 0;
-  }
-  return st.current_count;
+  return readers_matched(second_sample_writer_);
 }
 bool DdsIo::write_sample_second_writer(const acs_msg_SensorSample& s) noexcept {
   return second_sample_writer_ > 0 && dds_write(second_sample_writer_, &s) == DDS_RETCODE_OK;
@@ -533,20 +537,10 @@ std::uint32_t DdsIo::output_matched() const noexcept {
   const dds_entity_t w = role_ == Role::kController ? torque_writer_
                          : role_ == Role::kPlant    ? sample_writer_
                                                     : mode_writer_;
-  dds_publication_matched_status_t st;
-  if (w <= 0 || dds_get_publication_matched_status(w, &st) != DDS_RETCODE_OK) {
-    return 0;
-  }
-  return st.current_count;
+  return readers_matched(w);
 }
 
-std::uint32_t DdsIo::health_matched() const noexcept {
-  dds_publication_matched_status_t st;
-  if (health_writer_ <= 0 || dds_get_publication_matched_status(health_writer_, &st) != DDS_RETCODE_OK) {
-    return 0;
-  }
-  return st.current_count;
-}
+std::uint32_t DdsIo::health_matched() const noexcept { return readers_matched(health_writer_); }
 
 std::uint32_t DdsIo::input_matched() const noexcept {
   const dds_entity_t r = role_ == Role::kController ? sample_reader_

@@ -333,7 +333,6 @@ bool DdsPort::accept_torque_writer(std::uint64_t writer, std::uint64_t sample_se
     stats_.controller_writer = writer;
   }
   if (writer == stats_.controller_writer) {
-    stats_.controller_writer = writer;
     controller_heard_ns_ = now_ns;
     return true;
   }
