@@ -25,6 +25,7 @@
 #include <cstdint>
 
 #include "acs/guidance.hpp"
+#include "acs/pass_predictor.hpp"
 #include "acs/reorientation.hpp"
 #include "acs/stabilization.hpp"
 #include "acs/status.hpp"
@@ -39,6 +40,23 @@ const char* to_string(Mode m) noexcept;
 
 enum class GuidanceKind : std::uint8_t { kInertialDirection = 0, kGroundStation = 1 };
 const char* to_string(GuidanceKind g) noexcept;
+
+// What STABILIZE points at with a ground-station target (docs/passes.md):
+//   kTrack        the station at every step, visible or not (the paper's Example 1);
+//   kHold         the station while it is visible; outside, the inertial direction of the
+//                 last line of sight (before the first pass: GuidanceParams::hold_q_I, or the
+//                 line of sight at the first usable step when that is zero);
+//   kPreposition  as kHold, but when a pass is predicted (PassPredictor) within the horizon,
+//                 the inertial direction the station will have at its AOS; preposition_lead_s
+//                 before the AOS a Theorem 2 manoeuvre of the station's direction to e_B with
+//                 q̇_B = 0 at t1 = AOS, so that the tracking starts on target and at the line
+//                 of sight's rate (no torque step but the plan's own end acceleration).
+enum class PassPolicy : std::uint8_t { kTrack = 0, kHold = 1, kPreposition = 2 };
+const char* to_string(PassPolicy p) noexcept;
+
+// The phase of the pass policy at a step (kTrack for the kTrack policy and inertial targets).
+enum class PassPhase : std::uint8_t { kTrack = 0, kHold = 1, kPreposition = 2, kSlew = 3 };
+const char* to_string(PassPhase p) noexcept;
 
 // The pointing law of STABILIZE (and of the hold after a manoeuvre's t1): the paper's
 // Theorem 1 on the vector-motion model, or the traditional Lyapunov-based law on Euler's
@@ -57,6 +75,13 @@ struct GuidanceParams {
   // Ground station: visible when the spacecraft's elevation above the station's geodetic
   // horizon is at least this (rad; [−5°, 60°]).
   double elevation_mask_rad = 5.0 * 0.017453292519943295;
+  PassPolicy policy = PassPolicy::kTrack;
+  Vec3 hold_q_I = Vec3::Zero();         // kHold, kPreposition: held before the first pass
+                                        // (unit), or zero: the first line of sight
+  double preposition_lead_s = 300.0;    // the slew onto a pass starts this long before its AOS
+  double aos_grace_s = 60.0;            // after a slew, the station is tracked this long past
+                                        // the predicted AOS while it is not yet seen
+  PassPredictorParams prediction{};     // kPreposition
 };
 
 struct ControllerParams {
@@ -69,6 +94,9 @@ struct ControllerParams {
   double spin_damping_per_s = 0.0;      // damping of the inertial spin q_Bᵀω_B^BI; 0 = off (as
                                         // the paper); limits.hpp, docs/errata.md
   double safe_rate_gain_per_s = 0.05;   // SAFE: M = −k J ω
+  // The caller's control period (the task sets it from executive.rate_hz): the pass
+  // prediction's budget must cover its horizon in time (validate()).
+  double control_period_s = 0.1;
   GuidanceParams guidance{};
   PlannerLimits planner{};
   bool use_measured_q_B = false;        // q_B from the direction sensor instead of Λ and guidance
@@ -80,6 +108,9 @@ struct ControllerParams {
   // A navigation sample flagged invalid (no fix) is bridged for up to this long by
   // extrapolating the last fix with the rotating-frame two-body model (48); 0 = off.
   double nav_hold_s = 2.0;
+  // A time-tagged attitude or navigation fix older than this at its sample time is rejected
+  // (s; ControllerInputs::attitude_t_ns, nav_t_ns).
+  double max_measurement_age_s = 2.0;
   double antipodal_cone_rad = 0.0872664625997165;  // 5°: escape target used within this cone
   std::uint32_t invalid_steps_to_safe = 5;
   std::uint32_t valid_steps_to_recover = 5;
@@ -90,6 +121,7 @@ struct ControllerParams {
 struct ValidationResult {
   Status status = Status::kOk;
   const char* field = "";
+  const char* reason = "";  // a static explanation where the field's own bounds do not say it
 };
 
 // Validates the whole parameter set; nothing is changed.
@@ -117,6 +149,14 @@ struct ControllerInputs {
   bool attitude_valid = false;
   bool q_B_valid = false;
   bool nav_valid = false;
+  // Measurement times (the task's SENSOR_*_TIME bits). With one, the attitude (by ω_BI_B)
+  // and the navigation fix (by the two-body model (48)) are propagated from their own time
+  // to t_ns; a time after t_ns or older than max_measurement_age_s is rejected. Without
+  // one the value is taken at t_ns.
+  bool attitude_time_valid = false;
+  std::int64_t attitude_t_ns = 0;
+  bool nav_time_valid = false;
+  std::int64_t nav_t_ns = 0;
 };
 
 struct ControllerOutputs {
@@ -141,6 +181,14 @@ struct ControllerOutputs {
   double elevation_rad = 0.0;
   double range_rate_m_s = 0.0;
   bool visible = false;
+  // The pass policy (STABILIZE with a ground station) and the last completed pass
+  // prediction (kPreposition).
+  PassPhase pass_phase = PassPhase::kTrack;
+  bool next_aos_valid = false;          // a search found an AOS still ahead
+  double next_aos_s = 0.0;              // sample time of the predicted AOS
+  double next_los_s = 0.0;              // its LOS (0 when past the search's horizon)
+  double next_max_elevation_rad = 0.0;
+  std::uint32_t prediction_steps = 0;   // propagation steps the predictor took this step
 };
 
 struct ControllerCounters {
@@ -158,6 +206,10 @@ struct ControllerCounters {
   std::uint64_t nav_extrapolated = 0;   // steps that used an extrapolated navigation fix
   std::uint64_t torque_holds = 0;       // unusable steps that repeated the last torque
   std::uint64_t stream_resumes = 0;     // manoeuvres decided again after resume_stream()
+  std::uint64_t pass_searches = 0;      // pass predictions completed
+  std::uint64_t pass_slews = 0;         // slews onto a pass planned
+  std::uint64_t pass_slews_refused = 0; // refused by the planner (the station is tracked)
+  std::uint64_t pass_late_acquisitions = 0;  // a pass entered without a slew (tracked at once)
 };
 
 class Controller {
@@ -222,6 +274,11 @@ class Controller {
   // The goal of the stabilization law: goal_B, or the antipodal escape goal near −goal_B.
   Vec3 stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
   Vec3 stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
+  // The pass policy: the phase of this step and, for kHold/kPreposition, vs replaced by the
+  // held inertial direction's state. vs holds the station's state on entry.
+  Status pass_guidance(const Sanitized& s, bool visible, VectorState& vs) noexcept;
+  void set_pass_phase(PassPhase p) noexcept;
+  void clear_pass_state() noexcept;
 
   ControllerParams p_{};
   Mat3 J_inv_B_ = Mat3::Identity();
@@ -252,6 +309,16 @@ class Controller {
   Vec3 pending_q_B_dot_t1_ = Vec3::Zero();
   ReorientationPlan plan_{};
   Vec3 hold_goal_B_ = Vec3::UnitZ();    // REORIENT after t1
+
+  // Pass policy.
+  PassPredictor predictor_{};
+  PassPhase pass_phase_ = PassPhase::kTrack;
+  bool have_hold_q_I_ = false;
+  Vec3 hold_q_I_ = Vec3::UnitX();       // the inertial direction held (kHold, kPreposition)
+  bool in_pass_ = false;                // the last usable step saw the station visible
+  bool slew_for_aos_ = false;           // a slew was planned for the AOS at slew_aos_s_
+  double slew_aos_s_ = 0.0;
+  ReorientationPlan pass_plan_{};
 
   ControllerCounters counters_{};
 };

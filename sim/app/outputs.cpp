@@ -181,7 +181,10 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
                         {"last_visible_s", p.los_s},
                         {"max_elevation_deg", p.max_elevation_deg},
                         {"worst_psi_deg", p.worst_psi_deg},
-                        {"worst_psi_t_s", p.worst_psi_t_s}});
+                        {"worst_psi_t_s", p.worst_psi_t_s},
+                        {"psi_aos_deg", p.psi_aos_deg},
+                        {"max_torque_Nm", p.max_torque_Nm},
+                        {"saturated_steps", p.saturated_steps}});
     }
     j["visibility"] = {
         {"elevation_mask_deg", c.target.elevation_mask_rad * kRadToDeg},
@@ -259,7 +262,10 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
         t["visibility"] = {{"visible", d.task_visible},
                            {"elevation_deg", d.task_elevation_deg},
                            {"range_m", d.task_range_m},
-                           {"range_rate_m_s", d.task_range_rate_m_s}};
+                           {"range_rate_m_s", d.task_range_rate_m_s},
+                           {"pass_phase", acs::to_string(static_cast<acs::PassPhase>(d.task_pass_phase))},
+                           {"next_aos_s", d.task_next_aos_valid ? json(d.task_next_aos_s)
+                                                                : json(nullptr)}};
       }
       dds["task"] = t;
     } else {

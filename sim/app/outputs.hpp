@@ -95,6 +95,9 @@ struct DdsInfo {
   double task_elevation_deg = 0.0;
   double task_range_m = 0.0;
   double task_range_rate_m_s = 0.0;
+  std::uint8_t task_pass_phase = 0;   // acs::PassPhase of the last health
+  bool task_next_aos_valid = false;   // its next predicted AOS (policy "preposition")
+  double task_next_aos_s = 0.0;
   // DDS Security profile (acs_sim --security): what the writer pins refused.
   bool secure = false;
   std::string pinned_controller_prefix;          // GUID prefix bytes 0..5, hex

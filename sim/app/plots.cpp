@@ -179,6 +179,37 @@ std::string script(const PlotRequest& r) {
     s << ", \\\n     " << l << " with lines ls 20 title 'actuator limit', -" << l
       << " with lines ls 20 notitle";
   }
+  s << "\nunset arrow\nunset label\n";
+
+  // A ground station: Ψ (log scale, left) and the elevation (right) with the AOS/LOS marks.
+  if (r.station) {
+    std::string marks;
+    for (const auto& [aos, los] : r.passes) {
+      if (aos >= 0.0) {
+        marks += "set arrow from " + num(aos) + ", graph 0 to " + num(aos) +
+                 ", graph 1 nohead lc rgb '#2ca02c' dt (8,4) lw 1.5\n"
+                 "set label 'AOS' at " + num(aos) + ", graph 0.95 offset 0.5,0 tc rgb '#2ca02c'\n";
+      }
+      if (los >= 0.0) {
+        marks += "set arrow from " + num(los) + ", graph 0 to " + num(los) +
+                 ", graph 1 nohead lc rgb '#9467bd' dt (8,4) lw 1.5\n"
+                 "set label 'LOS' at " + num(los) + ", graph 0.95 offset 0.5,0 tc rgb '#9467bd'\n";
+      }
+    }
+    const std::string mask = num(r.elevation_mask_deg);
+    s << "\nset output 'pass.png'\n"
+      << marks
+      << "set title '" << name << ": pointing error Ψ and the elevation of the station'\n"
+         "set key inside left bottom box opaque\n"
+         "set ylabel 'Ψ (deg), log scale'\nset logscale y\nset format y '10^{%L}'\n"
+         "set y2label 'elevation (deg)'\nset y2range [-90:90]\nset y2tics 30\nset ytics nomirror\n"
+         "plot f using @t_s@:@psi_deg@ with lines ls 1 title 'Ψ', \\\n"
+         "     " << thr << " with lines ls 20 title sprintf('requirement %g°', " << thr << "), \\\n"
+         "     f using @t_s@:@elevation_deg@ axes x1y2 with lines ls 2 title 'elevation', \\\n"
+         "     " << mask << " axes x1y2 with lines ls 13 title sprintf('mask %g°', " << mask << ")\n"
+         "unset logscale y\nset format y '%g'\nunset y2label\nunset y2tics\nset ytics mirror\n"
+         "unset arrow\nunset label\n";
+  }
   s << "\nset output\n";
   return s.str();
 }
@@ -249,7 +280,11 @@ PlotResult make_plots(const PlotRequest& req, std::vector<std::string>& written,
               "); see " + log_path + ":\n" + ls.str();
     return PlotResult::kFailed;
   }
-  for (const char* png : {"psi.png", "rates.png", "q_B.png", "torque.png"}) {
+  std::vector<std::string> expected = {"psi.png", "rates.png", "q_B.png", "torque.png"};
+  if (req.station) {
+    expected.push_back("pass.png");
+  }
+  for (const std::string& png : expected) {
     const std::string p = req.out_dir + "/" + png;
     struct stat st {};
     if (::stat(p.c_str(), &st) != 0 || st.st_size == 0) {

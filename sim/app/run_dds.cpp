@@ -90,6 +90,9 @@ void fill_dds_info(const DdsPortStats& st, double wall_s, DdsInfo& d) {
     d.task_range_m = h.range_m;
     d.task_range_rate_m_s = h.range_rate_m_s;
     d.task_commands_refused_sender = h.commands_refused_sender;
+    d.task_pass_phase = h.pass_phase;
+    d.task_next_aos_valid = h.next_aos_valid;
+    d.task_next_aos_s = h.next_aos_s;
   }
   d.torques_refused_sender = st.torques_refused;
   d.torque_writers_refused = st.torque_writers_refused;

@@ -69,8 +69,14 @@ class Progress {
 };
 
 // The plots of a finished run: the exit code contribution (kExitRuntime if gnuplot failed).
-int plot_run(const Options& o, const ScenarioSpec& spec, std::vector<std::string>& pngs) {
+int plot_run(const Options& o, const ScenarioSpec& spec, const Summary& s,
+             std::vector<std::string>& pngs) {
   PlotRequest pr;
+  pr.station = s.station;
+  pr.elevation_mask_deg = spec.sim.target.elevation_mask_rad * 180.0 / 3.14159265358979323846;
+  for (const Summary::Pass& p : s.passes) {
+    pr.passes.push_back({p.aos_in_run ? p.aos_s : -1.0, p.los_in_run ? p.los_s : -1.0});
+  }
   pr.out_dir = o.out_dir;
   pr.scenario = spec.name;
   pr.psi_threshold_deg = spec.sim.psi_threshold_deg;
@@ -182,7 +188,7 @@ int finish_run(const Options& o, const ScenarioSpec& spec, RunState& st,
                  info.status.c_str(), st.t_last_s);
   }
   std::vector<std::string> pngs;
-  if (!o.no_plots && plot_run(o, spec, pngs) != kExitOk) {
+  if (!o.no_plots && plot_run(o, spec, s, pngs) != kExitOk) {
     rc = kExitRuntime;
   }
   if (!o.quiet) {

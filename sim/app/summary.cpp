@@ -83,6 +83,9 @@ void print_summary(const ScenarioSpec& spec, const Summary& s, const RunInfo& in
                     "%.3e deg at %.1f s\n", p.aos_in_run ? "AOS" : "visible from", p.aos_s,
                     p.los_in_run ? "LOS" : "still visible at", p.los_s, p.max_elevation_deg,
                     p.worst_psi_deg, p.worst_psi_t_s);
+        std::printf("                psi at AOS %.3e deg, max |M_i| %.4g N m of %.4g (%llu "
+                    "saturated steps)\n", p.psi_aos_deg, p.max_torque_Nm,
+                    spec.task.controller.torque_limit_B_Nm.maxCoeff(), ull(p.saturated_steps));
       }
     }
   }
@@ -95,8 +98,12 @@ void print_summary(const ScenarioSpec& spec, const Summary& s, const RunInfo& in
 }
 
 void print_outputs_line(const std::string& out_dir, const std::vector<std::string>& pngs) {
+  std::string names;
+  for (const std::string& p : pngs) {
+    names += ", " + p.substr(p.find_last_of('/') + 1);
+  }
   std::printf("  outputs       %s/ (telemetry.csv, summary.json%s)\n", out_dir.c_str(),
-              pngs.empty() ? "" : ", psi.png, rates.png, q_B.png, torque.png");
+              names.c_str());
 }
 
 }  // namespace acs::sim::app

@@ -7,6 +7,7 @@ add_library(acs_core STATIC
   lyapunov_pointing.cpp
   reorientation.cpp
   guidance.cpp
+  pass_predictor.cpp
   limits.cpp
   controller.cpp)
 add_library(acs::core ALIAS acs_core)

@@ -48,6 +48,25 @@ const char* to_string(GuidanceKind g) noexcept {
   return "unknown";
 }
 
+const char* to_string(PassPolicy p) noexcept {
+  switch (p) {
+    case PassPolicy::kTrack: return "track";
+    case PassPolicy::kHold: return "hold";
+    case PassPolicy::kPreposition: return "preposition";
+  }
+  return "unknown";
+}
+
+const char* to_string(PassPhase p) noexcept {
+  switch (p) {
+    case PassPhase::kTrack: return "TRACK";
+    case PassPhase::kHold: return "HOLD";
+    case PassPhase::kPreposition: return "PREPOSITION";
+    case PassPhase::kSlew: return "SLEW";
+  }
+  return "UNKNOWN";
+}
+
 const char* to_string(StabilizationLaw l) noexcept {
   switch (l) {
     case StabilizationLaw::kVectorModel: return "vector_model";
@@ -140,6 +159,57 @@ ValidationResult validate(const ControllerParams& p) noexcept {
     return bad(Status::kBadGuidance, "guidance.elevation_mask_rad");
   }
 
+  // [1 ms, 10 s]: what the executive can schedule.
+  if (!(p.control_period_s >= 1e-3 && p.control_period_s <= 10.0)) {
+    return bad(Status::kBadLimit, "control_period_s");
+  }
+  if (g.policy != PassPolicy::kTrack && g.policy != PassPolicy::kHold &&
+      g.policy != PassPolicy::kPreposition) {
+    return bad(Status::kBadGuidance, "guidance.policy");
+  }
+  if (g.policy != PassPolicy::kTrack) {
+    // A pass exists for a ground station only; and the direction sensor sees the station
+    // only during one, so the held and planned directions come from navigation and attitude.
+    if (g.kind != GuidanceKind::kGroundStation || p.use_measured_q_B) {
+      return bad(Status::kBadGuidance, "guidance.policy");
+    }
+    if (!(g.hold_q_I.isZero(0.0) || is_unit(g.hold_q_I, 1e-6))) {
+      return bad(all_finite(g.hold_q_I) ? Status::kNotUnit : Status::kNonFinite,
+                 "guidance.hold_q_I");
+    }
+    if (!(g.aos_grace_s >= 0.0 && g.aos_grace_s <= 600.0)) {
+      return bad(Status::kBadLimit, "guidance.aos_grace_s");
+    }
+  }
+  if (g.policy == PassPolicy::kPreposition) {
+    const PassPredictorParams& pr = g.prediction;
+    if (!(pr.step_s >= 1.0 && pr.step_s <= 120.0)) {
+      return bad(Status::kBadLimit, "guidance.prediction.step_s");
+    }
+    if (!(pr.steps_per_cycle >= 1 && pr.steps_per_cycle <= 256)) {
+      return bad(Status::kBadLimit, "guidance.prediction.steps_per_cycle");
+    }
+    if (!(g.preposition_lead_s >= p.planner.min_duration_s && g.preposition_lead_s <= 3600.0 &&
+          g.preposition_lead_s <= p.planner.max_duration_s)) {
+      return bad(Status::kBadLimit, "guidance.preposition_lead_s");
+    }
+    if (!(pr.horizon_s >= 600.0 && pr.horizon_s <= 86400.0)) {
+      return bad(Status::kBadLimit, "guidance.prediction.horizon_s");
+    }
+    // The budget must cover the horizon in time: a search over it takes L = ceil(H /
+    // (step · steps_per_cycle)) periods, and a pass that enters the horizon just after a
+    // search started is known after at most 2 L. It must be known a lead before its AOS:
+    // 2 L <= H − lead.
+    const double per_cycle = pr.step_s * static_cast<double>(pr.steps_per_cycle);
+    const double latency_s = std::ceil(pr.horizon_s / per_cycle) * p.control_period_s;
+    if (!(2.0 * latency_s <= pr.horizon_s - g.preposition_lead_s)) {
+      return ValidationResult{
+          Status::kBadLimit, "guidance.prediction.horizon_s",
+          "the prediction budget cannot cover the horizon in time: 2 x ceil(horizon / (step x "
+          "steps_per_cycle)) control periods must be <= horizon - preposition_lead_s"};
+    }
+  }
+
   const PlannerLimits& pl = p.planner;
   if (!(positive(pl.delta_min) && pl.delta_min < 1.0)) {
     return bad(Status::kBadLimit, "planner.delta_min");
@@ -164,6 +234,9 @@ ValidationResult validate(const ControllerParams& p) noexcept {
   if (!positive(p.max_speed_m_s)) return bad(Status::kBadLimit, "max_speed_m_s");
   if (!(non_negative(p.nav_hold_s) && p.nav_hold_s <= 60.0)) {
     return bad(Status::kBadLimit, "nav_hold_s");
+  }
+  if (!(p.max_measurement_age_s > 0.0 && p.max_measurement_age_s <= 60.0)) {
+    return bad(Status::kBadLimit, "max_measurement_age_s");
   }
   if (!(non_negative(p.antipodal_cone_rad) && p.antipodal_cone_rad <= 0.25 * kPi)) {
     return bad(Status::kBadLimit, "antipodal_cone_rad");
@@ -190,6 +263,11 @@ ValidationResult Controller::configure(const ControllerParams& params) noexcept 
   s_G_ = geodetic_to_ecef(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad,
                           p_.guidance.station_height_m);
   up_G_ = geodetic_up(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad);
+  if (!p_.guidance.hold_q_I.isZero(0.0)) {
+    p_.guidance.hold_q_I.normalize();
+  }
+  predictor_.configure(s_G_, up_G_, p_.guidance.elevation_mask_rad, p_.guidance.earth,
+                       p_.guidance.prediction);
   configured_ = true;
   reset_state();
   counters_ = ControllerCounters{};
@@ -211,6 +289,24 @@ void Controller::reset_state() noexcept {
   resume_pending_ = false;
   plan_.clear();
   hold_goal_B_ = p_.e_B;
+  clear_pass_state();
+  have_hold_q_I_ = !p_.guidance.hold_q_I.isZero(0.0);
+  hold_q_I_ = have_hold_q_I_ ? p_.guidance.hold_q_I : Vec3::UnitX();
+}
+
+void Controller::clear_pass_state() noexcept {
+  predictor_.reset();
+  pass_phase_ = p_.guidance.policy == PassPolicy::kTrack ? PassPhase::kTrack : PassPhase::kHold;
+  in_pass_ = false;
+  slew_for_aos_ = false;
+  pass_plan_.clear();
+}
+
+void Controller::set_pass_phase(PassPhase p) noexcept {
+  if (p != pass_phase_) {
+    escape_latched_ = false;  // a new target: the escape decision is taken again
+    pass_phase_ = p;
+  }
 }
 
 void Controller::resume_stream() noexcept {
@@ -224,6 +320,9 @@ void Controller::resume_stream() noexcept {
   have_hold_torque_ = false;
   escape_latched_ = false;
   valid_streak_ = 0;  // the new stream proves itself before a latched SAFE is left
+  // The prediction and a slew onto a pass are tied to the old clock; the held direction
+  // (inertial) stays.
+  clear_pass_state();
   // The commanded mode, the fault latch and the invalid streak stay. A manoeuvre already
   // planned is decided at the next step, on the new stream's time (apply_stream_resume).
   resume_pending_ = commanded_ == Mode::kReorient && plan_.valid() && !reorient_pending_;
@@ -265,9 +364,44 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
       s.omega_ok = true;
     }
   }
+  // The age of a time-tagged measurement at the sample time (s), or false: from the future
+  // or older than max_measurement_age_s (then rejected as out of range).
+  const auto age_of = [&](bool tagged, std::int64_t t_meas_ns, double& age_s) {
+    age_s = 0.0;
+    if (!tagged) {
+      return true;
+    }
+    if (t_meas_ns > in.t_ns) {
+      return false;
+    }
+    // The difference in integer ns, in unsigned arithmetic: with t_meas <= t it is exact for
+    // any two int64 times (a signed difference could overflow for absurd ones).
+    const std::uint64_t d =
+        static_cast<std::uint64_t>(in.t_ns) - static_cast<std::uint64_t>(t_meas_ns);
+    age_s = static_cast<double>(d) / 1e9;
+    return age_s <= p_.max_measurement_age_s;
+  };
   if (in.attitude_valid) {
     s.lambda_IB = in.lambda_IB;
-    const Status st = normalize_checked(s.lambda_IB, p_.unit_renorm_tol);
+    double age_s = 0.0;
+    Status st = normalize_checked(s.lambda_IB, p_.unit_renorm_tol);
+    if (st == Status::kOk && !age_of(in.attitude_time_valid, in.attitude_t_ns, age_s)) {
+      st = Status::kOutOfRange;
+    }
+    if (st == Status::kOk && age_s > 0.0) {
+      if (s.omega_ok) {
+        // Λ̇_IB = ½ Λ_IB ∘ ω_B^BI: over the age at the measured rate, Λ(t) = Λ(t_m) ∘ δΛ with
+        // δΛ = cos(|ω|τ/2) + sin(|ω|τ/2) ω/|ω| (the rate's own age is the gyro's, not known).
+        const double half = 0.5 * s.omega_BI_B.norm() * age_s;
+        const Vec3 axis_sin = half > 1e-12 ? Vec3(std::sin(half) / half * 0.5 * age_s *
+                                                  s.omega_BI_B)
+                                           : Vec3(0.5 * age_s * s.omega_BI_B);
+        const Quat d(std::cos(half), axis_sin.x(), axis_sin.y(), axis_sin.z());
+        s.lambda_IB = compose(s.lambda_IB, d).normalized();
+      } else {
+        st = Status::kInputMissing;  // an old attitude without a rate cannot be brought forward
+      }
+    }
     s.attitude_ok = st == Status::kOk;
     if (!s.attitude_ok) {
       note(st);
@@ -281,33 +415,41 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
       note(st);
     }
   }
+  double nav_age_s = 0.0;
   if (in.nav_valid) {
     if (!all_finite(in.r_G_m, in.v_G_m_s)) {
       note(Status::kNonFinite);
     } else {
       const double r = in.r_G_m.norm();
       if (!(r >= p_.min_orbit_radius_m && r <= p_.max_orbit_radius_m) ||
-          !(in.v_G_m_s.norm() <= p_.max_speed_m_s)) {
+          !(in.v_G_m_s.norm() <= p_.max_speed_m_s) ||
+          !age_of(in.nav_time_valid, in.nav_t_ns, nav_age_s)) {
         note(Status::kOutOfRange);
       } else {
         s.nav_ok = true;
-        s.r_G_m = in.r_G_m;
-        s.v_G_m_s = in.v_G_m_s;
         have_nav_ = true;
-        nav_t_s_ = s.t_s;
+        nav_t_s_ = s.t_s - nav_age_s;  // the fix's own time
         nav_r_G_m_ = in.r_G_m;
         nav_v_G_m_s_ = in.v_G_m_s;
       }
     }
   } else if (have_nav_ && s.t_s > nav_t_s_ && s.t_s - nav_t_s_ <= p_.nav_hold_s) {
-    // No fix this step (the receiver said so): bridge the gap from the last fix with (48),
-    // to second order in the gap (at 2 s the error is ~0.1 m against ranges of 1000 km).
-    const double dt = s.t_s - nav_t_s_;
-    const Vec3 a = two_body_accel_rotating(nav_r_G_m_, nav_v_G_m_s_, p_.guidance.earth);
-    s.r_G_m = nav_r_G_m_ + nav_v_G_m_s_ * dt + 0.5 * dt * dt * a;
-    s.v_G_m_s = nav_v_G_m_s_ + a * dt;
+    // No fix this step (the receiver said so): bridge the gap from the last fix.
     s.nav_ok = true;
     s.nav_extrapolated = true;
+  }
+  if (s.nav_ok) {
+    // From the fix's time to the sample time with (48), to second order in the gap (at 2 s
+    // the error is ~0.1 m against ranges of 1000 km). A fix at the sample time is used as is.
+    const double dt = s.nav_extrapolated ? s.t_s - nav_t_s_ : nav_age_s;
+    if (dt > 0.0) {
+      const Vec3 a = two_body_accel_rotating(nav_r_G_m_, nav_v_G_m_s_, p_.guidance.earth);
+      s.r_G_m = nav_r_G_m_ + nav_v_G_m_s_ * dt + 0.5 * dt * dt * a;
+      s.v_G_m_s = nav_v_G_m_s_ + a * dt;
+    } else {
+      s.r_G_m = nav_r_G_m_;
+      s.v_G_m_s = nav_v_G_m_s_;
+    }
   }
 }
 
@@ -428,6 +570,27 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
     }
   }
 
+  if (p_.guidance.kind == GuidanceKind::kGroundStation &&
+      p_.guidance.policy == PassPolicy::kPreposition) {
+    // The pass prediction: a new search from each fresh fix once the last one is done, at
+    // most prediction.steps_per_cycle propagation steps per call.
+    if (!predictor_.searching() && s.nav_ok && !s.nav_extrapolated) {
+      predictor_.start(s.t_s, s.r_G_m, s.v_G_m_s);
+    }
+    const bool was_searching = predictor_.searching();
+    out.prediction_steps = predictor_.advance();
+    if (was_searching && !predictor_.searching()) {
+      ++counters_.pass_searches;
+    }
+    const PassPrediction& pr = predictor_.latest();
+    if (pr.valid && pr.aos_found && pr.aos_s > s.t_s) {
+      out.next_aos_valid = true;
+      out.next_aos_s = pr.aos_s;
+      out.next_los_s = pr.los_found ? pr.los_s : 0.0;
+      out.next_max_elevation_rad = pr.max_elevation_rad;
+    }
+  }
+
   VectorState vs;
   double range_m = 0.0;
   const Status pst = pointing_state(s, vs, range_m);
@@ -535,11 +698,31 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
         } else {
           mu = stabilize_mu(vs, hold_goal_B_, st);
         }
-      } else if (lyapunov) {
-        lyapunov_goal_B = stabilize_goal(vs, p_.e_B, st);
-        use_lyapunov = true;
       } else {
-        mu = stabilize_mu(vs, p_.e_B, st);
+        // STABILIZE. With a pass policy the target may be a held inertial direction
+        // (pass_guidance() replaces vs) or the slew onto a pass (Theorem 2, as REORIENT).
+        bool slew = false;
+        if (p_.guidance.kind == GuidanceKind::kGroundStation &&
+            p_.guidance.policy != PassPolicy::kTrack) {
+          st = pass_guidance(s, out.visibility_valid && out.visible, vs);
+          PlanPoint pp;
+          if (pass_phase_ == PassPhase::kSlew && pass_plan_.evaluate(s.t_s, pp) == Status::kOk) {
+            mu = tracking_mu(vs.q_B, vs.q_B_dot, pp.qhat_B, pp.qhat_B_dot, pp.uhat_B,
+                             p_.tracking);
+            out.plan_active = true;
+            out.qhat_B = pp.qhat_B;
+            out.time_to_go_s = pass_plan_.t1_s() - s.t_s;
+            slew = true;
+          }
+        }
+        if (slew) {
+          // Theorem 2 tracking, whatever the stabilization law (as REORIENT).
+        } else if (lyapunov) {
+          lyapunov_goal_B = stabilize_goal(vs, p_.e_B, st);
+          use_lyapunov = true;
+        } else {
+          mu = stabilize_mu(vs, p_.e_B, st);
+        }
       }
       if (use_lyapunov) {
         // mu_B and u_B are not part of this law: reported as zero.
@@ -580,7 +763,75 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
     ++counters_.saturated_steps;
   }
   out.mode = active_;
+  out.pass_phase = pass_phase_;
   out.status = st;
+  return st;
+}
+
+Status Controller::pass_guidance(const Sanitized& s, bool visible, VectorState& vs) noexcept {
+  Status st = Status::kOk;
+  const double t = s.t_s;
+  const GuidanceParams& g = p_.guidance;
+  const Vec3 los_I = to_ref(s.lambda_IB, vs.q_B);  // spacecraft → station, inertial axes
+  if (!have_hold_q_I_) {
+    hold_q_I_ = los_I;  // nothing configured: the first line of sight
+    have_hold_q_I_ = true;
+  }
+  PassPhase next = PassPhase::kHold;
+  if (visible) {
+    if (!in_pass_ && !slew_for_aos_) {
+      ++counters_.pass_late_acquisitions;  // entered without a slew onto it
+    }
+    in_pass_ = true;
+    slew_for_aos_ = false;
+    pass_plan_.clear();
+    hold_q_I_ = los_I;  // the last line of sight, held after LOS
+    next = PassPhase::kTrack;
+  } else {
+    in_pass_ = false;
+    if (slew_for_aos_ && t < slew_aos_s_ + g.aos_grace_s) {
+      // On the way onto the pass, or on the station waiting for the AOS it predicted.
+      next = pass_plan_.valid() && t < pass_plan_.t1_s() ? PassPhase::kSlew : PassPhase::kTrack;
+    } else {
+      slew_for_aos_ = false;
+      pass_plan_.clear();
+      const PassPrediction& pr = predictor_.latest();
+      if (g.policy == PassPolicy::kPreposition && pr.valid && pr.aos_found && pr.aos_s > t) {
+        const double to_go = pr.aos_s - t;
+        if (to_go > g.preposition_lead_s) {
+          hold_q_I_ = pr.los_I_at_aos;
+          next = PassPhase::kPreposition;
+        } else {
+          slew_for_aos_ = true;
+          slew_aos_s_ = pr.aos_s;
+          next = PassPhase::kTrack;
+          if (to_go >= p_.planner.min_duration_s) {
+            BoundaryConditions bc;
+            bc.t0_s = t;
+            bc.t1_s = pr.aos_s;
+            bc.q_B_t0 = vs.q_B;
+            bc.q_B_dot_t0 = vs.q_B_dot;
+            bc.q_B_t1 = p_.e_B;
+            bc.q_B_dot_t1 = Vec3::Zero();
+            st = pass_plan_.build(bc, p_.planner);
+            if (st == Status::kOk || st == Status::kPlanRepaired) {
+              ++counters_.pass_slews;
+              next = PassPhase::kSlew;
+            } else {
+              ++counters_.pass_slews_refused;  // the station is tracked by Theorem 1 instead
+              pass_plan_.clear();
+            }
+          }
+        }
+      }
+    }
+  }
+  set_pass_phase(next);
+  if (next == PassPhase::kHold || next == PassPhase::kPreposition) {
+    GuidanceOutput held;
+    inertial_guidance(hold_q_I_, s.lambda_IB, held);
+    vector_state_z_spin(held.lambda_RB, s.omega_BI_B, 0.0, held.target, vs);
+  }
   return st;
 }
 
@@ -596,6 +847,8 @@ Status Controller::request_mode(Mode m) noexcept {
   reorient_pending_ = false;
   have_hold_torque_ = false;
   plan_.clear();
+  slew_for_aos_ = false;  // a slew onto a pass is decided again from the state then
+  pass_plan_.clear();
   if (!is_pointing_mode(m)) {
     fault_safe_ = false;
   }

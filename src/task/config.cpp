@@ -43,6 +43,9 @@ constexpr StabilizationLaw kLawValues[] = {StabilizationLaw::kVectorModel,
 constexpr const char* kKinds[] = {"inertial_direction", "ground_station", nullptr};
 constexpr GuidanceKind kKindValues[] = {GuidanceKind::kInertialDirection,
                                         GuidanceKind::kGroundStation};
+constexpr const char* kPolicies[] = {"track", "hold", "preposition", nullptr};
+constexpr PassPolicy kPolicyValues[] = {PassPolicy::kTrack, PassPolicy::kHold,
+                                        PassPolicy::kPreposition};
 constexpr const char* kReliabilities[] = {"best_effort", "reliable", nullptr};
 constexpr Reliability kReliabilityValues[] = {Reliability::kBestEffort, Reliability::kReliable};
 
@@ -94,7 +97,8 @@ constexpr TaskRow kRows[] = {
     // [executive]
     {.section = "executive", .key = "rate_hz", ACS_REAL(executive.rate_hz), .min = 0.1,
      .max = 1000.0, .unit = "Hz", .need = Need::kRequired,
-     .doc = "control rate; within what the executive can schedule (period 1 ms .. 10 s, an int64 of ns)"},
+     .doc = "control rate; within what the executive can schedule (period 1 ms .. 10 s, an int64 of ns)",
+     .field = "control_period_s"},
     {.section = "executive", .key = "sample_timeout_s", ACS_REAL(executive.sample_timeout_s),
      .min = 0.002, .max = 3600.0, .unit = "s", .need = Need::kRequired,
      .doc = "no valid sample for this long: SAFE; at least two control periods",
@@ -214,6 +218,42 @@ constexpr TaskRow kRows[] = {
      .min = -5.0, .max = 60.0, .unit = "deg", .need = Need::kOptional,
      .doc = "ground station: visible at or above this elevation over the local geodetic horizon",
      .field = "guidance.elevation_mask_rad"},
+    {.section = "guidance", .key = "policy", ACS_CHOICE(controller.guidance.policy, kPolicyValues),
+     .need = Need::kOptional,
+     .doc = "ground station: what STABILIZE points at: the station always (track, the paper's), "
+            "the last line of sight outside passes (hold), or the next pass's AOS direction with "
+            "a slew onto it (preposition); docs/passes.md",
+     .choices = kPolicies, .field = "guidance.policy"},
+    {.section = "guidance", .key = "hold_initial_I", ACS_VEC3(controller.guidance.hold_q_I, Kind::kUnitVec3),
+     .need = Need::kOptional,
+     .doc = "hold, preposition: the inertial direction held before the first pass (default: the "
+            "line of sight at the first usable sample)",
+     .field = "guidance.hold_q_I"},
+    {.section = "guidance", .key = "preposition_lead_s", ACS_REAL(controller.guidance.preposition_lead_s),
+     .min = 1.0, .max = 3600.0, .unit = "s", .need = Need::kOptional,
+     .doc = "preposition: the slew onto a pass (Theorem 2, t1 = AOS) starts this long before the "
+            "predicted AOS; at least planner.min_duration_s",
+     .field = "guidance.preposition_lead_s"},
+    {.section = "guidance", .key = "aos_grace_s", ACS_REAL(controller.guidance.aos_grace_s),
+     .min = 0.0, .max = 600.0, .unit = "s", .need = Need::kOptional,
+     .doc = "after a slew, the station is tracked this long past the predicted AOS while not yet "
+            "visible (then hold)",
+     .field = "guidance.aos_grace_s"},
+    {.section = "guidance", .key = "prediction_horizon_s",
+     ACS_REAL(controller.guidance.prediction.horizon_s), .min = 600.0, .max = 86400.0,
+     .unit = "s", .need = Need::kOptional,
+     .doc = "preposition: how far ahead the pass prediction looks; its budget must cover it "
+            "(2 search latencies <= horizon - preposition_lead_s)",
+     .field = "guidance.prediction.horizon_s"},
+    {.section = "guidance", .key = "prediction_step_s", ACS_REAL(controller.guidance.prediction.step_s),
+     .min = 1.0, .max = 120.0, .unit = "s", .need = Need::kOptional,
+     .doc = "preposition: the pass prediction's Runge-Kutta step (two-body)",
+     .field = "guidance.prediction.step_s"},
+    {.section = "guidance", .key = "prediction_steps_per_cycle",
+     ACS_INT(controller.guidance.prediction.steps_per_cycle, std::uint32_t), .imin = 1, .imax = 256,
+     .unit = "steps", .need = Need::kOptional,
+     .doc = "preposition: the prediction's budget, propagation steps per control cycle",
+     .field = "guidance.prediction.steps_per_cycle"},
     {.section = "guidance", .key = "use_measured_q_B", ACS_BOOL(controller.use_measured_q_B),
      .need = Need::kOptional, .doc = "q_B from the direction sensor instead of navigation and attitude"},
     // [planner]
@@ -252,6 +292,11 @@ constexpr TaskRow kRows[] = {
      .max = 60.0, .unit = "s", .need = Need::kOptional,
      .doc = "a missing navigation fix is bridged this long (two-body extrapolation), 0 = off",
      .field = "nav_hold_s"},
+    {.section = "validation", .key = "max_measurement_age_s",
+     ACS_REAL(controller.max_measurement_age_s), .min = 0.0, .max = 60.0, .min_open = true,
+     .unit = "s", .need = Need::kOptional,
+     .doc = "a time-tagged attitude or navigation fix older than this at its sample is rejected",
+     .field = "max_measurement_age_s"},
     {.section = "validation", .key = "antipodal_cone_deg", ACS_DEG(controller.antipodal_cone_rad),
      .min = 0.0, .max = 45.0, .unit = "deg", .need = Need::kOptional,
      .doc = "Theorem 1 escape target used within this cone of -e_B", .field = "antipodal_cone_rad"},
@@ -378,6 +423,7 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
     to_error(p, source, err);
     return false;
   }
+  c.controller.control_period_s = period(c);  // derived: the pass prediction's budget check
   const ValidationResult v = validator(c.controller);
   if (v.status != Status::kOk) {
     const char* field = v.field != nullptr ? v.field : "";
@@ -390,10 +436,12 @@ bool read_all(const toml::table& root, const char* source, TaskConfig& out, Conf
                          "), but no configuration key maps this parameter (no row in the "
                          "table of src/task/config.cpp)");
     } else {
+      const bool why = v.reason != nullptr && *v.reason != '\0';
       config::report(p, where_of(root, row->section, row->key),
                      config::full_name(row->section, row->key),
                      std::string("rejected by the controller's validate() (") +
-                         to_string(v.status) + ", parameter " + field + ")");
+                         to_string(v.status) + ", parameter " + field + ")" +
+                         (why ? std::string(": ") + v.reason : std::string()));
     }
     to_error(p, source, err);
     return false;

@@ -14,7 +14,11 @@ ControllerInputs to_inputs(const SensorSampleMsg& s) noexcept {
                           .omega_valid = (s.flags & kSensorOmegaValid) != 0,
                           .attitude_valid = (s.flags & kSensorAttitudeValid) != 0,
                           .q_B_valid = (s.flags & kSensorQBValid) != 0,
-                          .nav_valid = (s.flags & kSensorNavValid) != 0};
+                          .nav_valid = (s.flags & kSensorNavValid) != 0,
+                          .attitude_time_valid = (s.flags & kSensorAttitudeTime) != 0,
+                          .attitude_t_ns = s.attitude_t_ns,
+                          .nav_time_valid = (s.flags & kSensorNavTime) != 0,
+                          .nav_t_ns = s.nav_t_ns};
 }
 
 TorqueCommandMsg make_torque(const ControllerOutputs& out, std::uint64_t sequence,

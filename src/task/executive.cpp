@@ -283,6 +283,11 @@ void Executive::publish_health() noexcept {
     h.range_rate_m_s = out_.range_rate_m_s;
   }
   h.visibility_valid = out_.visibility_valid;
+  h.pass_phase = static_cast<std::uint8_t>(out_.pass_phase);
+  h.next_aos_valid = out_.next_aos_valid;
+  h.next_aos_s = out_.next_aos_s;
+  h.next_los_s = out_.next_los_s;
+  h.next_max_elevation_rad = out_.next_max_elevation_rad;
   if (!bus_->write_health(h)) {
     ++health_.publish_errors;
   }

@@ -15,7 +15,9 @@ static_assert(acs_msg_SENSOR_OMEGA_VALID == kSensorOmegaValid &&
               acs_msg_SENSOR_ATTITUDE_VALID == kSensorAttitudeValid &&
               acs_msg_SENSOR_Q_B_VALID == kSensorQBValid &&
               acs_msg_SENSOR_NAV_VALID == kSensorNavValid &&
-              acs_msg_SENSOR_STREAM_RESTART == kSensorStreamRestart,
+              acs_msg_SENSOR_STREAM_RESTART == kSensorStreamRestart &&
+              acs_msg_SENSOR_ATTITUDE_TIME == kSensorAttitudeTime &&
+              acs_msg_SENSOR_NAV_TIME == kSensorNavTime,
               "IDL sensor flags and acs/task/bus.hpp disagree");
 static_assert(acs_msg_MODE_STANDBY == kCommandStandby && acs_msg_MODE_STABILIZE == kCommandStabilize &&
               acs_msg_MODE_REORIENT == kCommandReorient && acs_msg_MODE_SAFE == kCommandSafe &&
@@ -38,6 +40,8 @@ acs_msg_SensorSample to_idl(const SensorSampleMsg& s) noexcept {
   put(s.r_G_m, m.r_G_m);
   put(s.v_G_m_s, m.v_G_m_s);
   m.flags = s.flags;
+  m.attitude_t_ns = s.attitude_t_ns;
+  m.nav_t_ns = s.nav_t_ns;
   return m;
 }
 
@@ -51,6 +55,8 @@ SensorSampleMsg from_idl(const acs_msg_SensorSample& m) noexcept {
   s.r_G_m = vec(m.r_G_m);
   s.v_G_m_s = vec(m.v_G_m_s);
   s.flags = m.flags;
+  s.attitude_t_ns = m.attitude_t_ns;
+  s.nav_t_ns = m.nav_t_ns;
   return s;
 }
 
@@ -130,6 +136,11 @@ acs_msg_ControllerHealth to_idl(const ControllerHealthMsg& h) noexcept {
   m.range_m = h.range_m;
   m.range_rate_m_s = h.range_rate_m_s;
   m.commands_refused_sender = h.refused_by_pin;
+  m.pass_phase = h.pass_phase;
+  m.next_aos_valid = h.next_aos_valid;
+  m.next_aos_s = h.next_aos_s;
+  m.next_los_s = h.next_los_s;
+  m.next_max_elevation_rad = h.next_max_elevation_rad;
   return m;
 }
 
@@ -157,6 +168,11 @@ ControllerHealthMsg from_idl(const acs_msg_ControllerHealth& m) noexcept {
   h.range_m = m.range_m;
   h.range_rate_m_s = m.range_rate_m_s;
   h.refused_by_pin = m.commands_refused_sender;
+  h.pass_phase = m.pass_phase;
+  h.next_aos_valid = m.next_aos_valid;
+  h.next_aos_s = m.next_aos_s;
+  h.next_los_s = m.next_los_s;
+  h.next_max_elevation_rad = m.next_max_elevation_rad;
   return h;
 }
 

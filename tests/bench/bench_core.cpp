@@ -57,6 +57,22 @@ void BM_StepStabilizeGroundStationLyapunov(benchmark::State& state) {
 }
 BENCHMARK(BM_StepStabilizeGroundStationLyapunov);
 
+// STABILIZE with guidance.policy "preposition": the pass prediction's propagation steps
+// (prediction.steps_per_cycle = 4 by default) are part of every step.
+void BM_StepPreposition(benchmark::State& state) {
+  acs::Controller c;
+  acs::ControllerParams p = acs::bench::example1_params();
+  p.guidance.policy = acs::PassPolicy::kPreposition;
+  (void)c.configure(p);
+  acs::ControllerOutputs out;
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.step(at(i++), out));
+    benchmark::DoNotOptimize(out.torque_B_Nm.data());
+  }
+}
+BENCHMARK(BM_StepPreposition);
+
 void BM_StepReorient(benchmark::State& state) {
   acs::Controller c;
   (void)c.configure(acs::bench::example1_params());

@@ -1,8 +1,10 @@
 // Runs a fixed number of Controller::step calls for callgrind:
 //   valgrind --tool=callgrind --toggle-collect='acs::Controller::step*' \
 //     build/tests/bench/count_core_steps stabilize 10000
-// instructions/step = Ir collected / steps. Modes: stabilize, reorient, plan, and
-// lyapunov (STABILIZE with the traditional peer law, StabilizationLaw::kLyapunov).
+// instructions/step = Ir collected / steps. Modes: stabilize, reorient, plan, lyapunov
+// (STABILIZE with the traditional peer law, StabilizationLaw::kLyapunov) and preposition
+// (STABILIZE with guidance.policy "preposition": the pass prediction's 4 propagation steps
+// per cycle included).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -12,7 +14,7 @@
 
 int main(int argc, char** argv) {
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s stabilize|lyapunov|reorient|plan N\n", argv[0]);
+    std::fprintf(stderr, "usage: %s stabilize|lyapunov|preposition|reorient|plan N\n", argv[0]);
     return 2;
   }
   const long n = std::strtol(argv[2], nullptr, 10);
@@ -31,7 +33,8 @@ int main(int argc, char** argv) {
   } else {
     const bool reorient = std::strcmp(argv[1], "reorient") == 0;
     const bool lyapunov = std::strcmp(argv[1], "lyapunov") == 0;
-    if (!reorient && !lyapunov && std::strcmp(argv[1], "stabilize") != 0) {
+    const bool preposition = std::strcmp(argv[1], "preposition") == 0;
+    if (!reorient && !lyapunov && !preposition && std::strcmp(argv[1], "stabilize") != 0) {
       std::fprintf(stderr, "unknown mode '%s'\n", argv[1]);
       return 2;
     }
@@ -39,6 +42,9 @@ int main(int argc, char** argv) {
     acs::ControllerParams params = acs::bench::example1_params();
     if (lyapunov) {
       params.law = acs::StabilizationLaw::kLyapunov;
+    }
+    if (preposition) {
+      params.guidance.policy = acs::PassPolicy::kPreposition;
     }
     if (c.configure(params).status != acs::Status::kOk) {
       std::fprintf(stderr, "configure failed\n");
@@ -58,6 +64,10 @@ int main(int argc, char** argv) {
     }
     if (reorient && !out.plan_active) {
       std::fprintf(stderr, "plan not active\n");
+      return 1;
+    }
+    if (preposition && c.counters().pass_searches == 0) {
+      std::fprintf(stderr, "no pass prediction completed\n");
       return 1;
     }
   }

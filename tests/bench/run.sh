@@ -50,6 +50,7 @@ callgrind() {  # mode calls toggle -> raw/cg.<mode>.out
 log "core: callgrind (instructions and floating-point operations per call)"
 callgrind stabilize 10000 'acs::Controller::step*'
 callgrind lyapunov 10000 'acs::Controller::step*'
+callgrind preposition 10000 'acs::Controller::step*'
 callgrind reorient 10000 'acs::Controller::step*'
 callgrind plan 1000 'acs::ReorientationPlan::build*'
 
@@ -165,6 +166,7 @@ res["machine"] = {
 core = {}
 for key, bm, mode, calls in [("step_stabilize", "BM_StepStabilizeGroundStation", "stabilize", 10000),
                              ("step_stabilize_lyapunov", "BM_StepStabilizeGroundStationLyapunov", "lyapunov", 10000),
+                             ("step_preposition", "BM_StepPreposition", "preposition", 10000),
                              ("step_reorient", "BM_StepReorient", "reorient", 10000),
                              ("plan_build", "BM_PlanBuild", "plan", 1000)]:
     ns, _ = gb("bench_core.json", bm)
@@ -231,6 +233,7 @@ c, L, r, lb = res["core"], res["laws"], res["reorientation"], res["loopback"]
 print(f"{'':44s} {'ns/call':>9s} {'instr':>8s} {'FLOPs':>7s} {'instr/FLOP':>10s}")
 for k, name in [("step_stabilize", "Controller::step STABILIZE (paper, Thm 1)"),
                 ("step_stabilize_lyapunov", "Controller::step STABILIZE (Lyapunov peer)"),
+                ("step_preposition", "Controller::step STABILIZE, preposition policy"),
                 ("step_reorient", "Controller::step REORIENT (Thm 2)"), ("plan_build", "ReorientationPlan::build")]:
     v = c[k]
     print(f"{name:44s} {v['ns']:9.0f} {v['instructions']:8.0f} {v['flops']:7.0f} {v['instructions'] / v['flops']:10.2f}")

@@ -40,22 +40,22 @@ double mutated(Bytes& b, double base) {
 
 void mutate(ControllerParams& p, Bytes& b) {
   const std::uint8_t field = b.u8();
-  switch (field % 48) {
+  switch (field % 49) {
     case 0: case 1: case 2: case 3: case 4: case 5: {
       // Inertia: a symmetric pair (or a diagonal element), or one element alone.
-      const int i = (field % 48) % 3;
-      const int j = ((field % 48) / 3 + i) % 3;
+      const int i = (field % 49) % 3;
+      const int j = ((field % 49) / 3 + i) % 3;
       const double v = mutated(b, p.J_B(i, j));
       p.J_B(i, j) = v;
       if ((b.u8() & 1) == 0) p.J_B(j, i) = v;
       break;
     }
-    case 6: case 7: case 8: p.e_B[field % 48 - 6] = mutated(b, p.e_B[field % 48 - 6]); break;
-    case 9: case 10: case 11: p.stabilization.k1[field % 48 - 9] = mutated(b, p.stabilization.k1[field % 48 - 9]); break;
-    case 12: case 13: case 14: p.stabilization.k2[field % 48 - 12] = mutated(b, p.stabilization.k2[field % 48 - 12]); break;
-    case 15: case 16: case 17: p.tracking.k1[field % 48 - 15] = mutated(b, p.tracking.k1[field % 48 - 15]); break;
-    case 18: case 19: case 20: p.tracking.k2[field % 48 - 18] = mutated(b, p.tracking.k2[field % 48 - 18]); break;
-    case 21: case 22: case 23: p.torque_limit_B_Nm[field % 48 - 21] = mutated(b, p.torque_limit_B_Nm[field % 48 - 21]); break;
+    case 6: case 7: case 8: p.e_B[field % 49 - 6] = mutated(b, p.e_B[field % 49 - 6]); break;
+    case 9: case 10: case 11: p.stabilization.k1[field % 49 - 9] = mutated(b, p.stabilization.k1[field % 49 - 9]); break;
+    case 12: case 13: case 14: p.stabilization.k2[field % 49 - 12] = mutated(b, p.stabilization.k2[field % 49 - 12]); break;
+    case 15: case 16: case 17: p.tracking.k1[field % 49 - 15] = mutated(b, p.tracking.k1[field % 49 - 15]); break;
+    case 18: case 19: case 20: p.tracking.k2[field % 49 - 18] = mutated(b, p.tracking.k2[field % 49 - 18]); break;
+    case 21: case 22: case 23: p.torque_limit_B_Nm[field % 49 - 21] = mutated(b, p.torque_limit_B_Nm[field % 49 - 21]); break;
     case 24: p.spin_damping_per_s = mutated(b, p.spin_damping_per_s); break;
     case 25: p.safe_rate_gain_per_s = mutated(b, p.safe_rate_gain_per_s); break;
     case 26: p.guidance.kind = static_cast<GuidanceKind>(b.u8() % 3); break;
@@ -85,6 +85,11 @@ void mutate(ControllerParams& p, Bytes& b) {
     case 44: p.max_speed_m_s = mutated(b, p.max_speed_m_s); p.nav_hold_s = mutated(b, p.nav_hold_s); break;
     case 45: p.antipodal_cone_rad = mutated(b, p.antipodal_cone_rad); break;
     case 46: p.invalid_steps_to_safe = b.u8() % 12; p.valid_steps_to_recover = b.u8() % 12; break;
+    case 47:
+      p.guidance.policy = static_cast<PassPolicy>(b.u8() % 4);
+      p.guidance.preposition_lead_s = mutated(b, p.guidance.preposition_lead_s);
+      p.guidance.prediction.steps_per_cycle = b.u8() % 9;
+      break;
     default: p.initial_mode = static_cast<Mode>(b.u8() % 6); fuzz::set_law(p, b.u8() % 3); break;
   }
 }
@@ -106,6 +111,21 @@ ControllerInputs make_inputs(Bytes& b, std::int64_t& t_ns) {
   in.attitude_valid = (f & 2) != 0;
   in.q_B_valid = (f & 4) != 0;
   in.nav_valid = (f & 8) != 0;
+  // Measurement times: mostly none; else an age from the next byte, in steps of 10 ms,
+  // which may be absurd (negative: in the future; beyond max_measurement_age_s).
+  if ((f & 0x10) != 0) {
+    in.attitude_time_valid = true;
+    // Wrapping arithmetic: t_ns may be anywhere in the int64 range.
+    in.attitude_t_ns = static_cast<std::int64_t>(
+        static_cast<std::uint64_t>(t_ns) -
+        static_cast<std::uint64_t>(static_cast<std::int64_t>(static_cast<std::int8_t>(b.u8())) *
+                                   10'000'000));
+  }
+  if ((f & 0x20) != 0) {
+    in.nav_time_valid = true;
+    in.nav_t_ns = static_cast<std::int64_t>(static_cast<std::uint64_t>(t_ns) -
+                                            static_cast<std::uint64_t>(b.u8()) * 10'000'000u);
+  }
   return in;
 }
 

@@ -36,3 +36,9 @@ endforeach()
 acs_add_gtest(test_scenario_schema SOURCES test_scenario_schema.cpp
   LIBS acs::sim_scenario LABELS scenario)
 target_compile_definitions(test_scenario_schema PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The ground-station pass scenarios (issue 13): AOS to LOS within the requirement, the slew
+# onto the pass, the two-body prediction against the J2 truth.
+acs_add_gtest(test_passes SOURCES test_passes.cpp LIBS acs::sim_scenario acs::sim_engine
+  LABELS scenario)
+target_compile_definitions(test_passes PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

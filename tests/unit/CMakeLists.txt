@@ -22,6 +22,7 @@ target_compile_options(test_core_math PRIVATE -Wno-uninitialized -Wno-maybe-unin
 # --- the control laws as flown (Controller::step) against the test's own rigid-body truth:
 # Theorem 1 (34) and 2 (83) by finite differences, the t1 boundary, the spin damping ---
 acs_add_gtest(test_core_laws SOURCES test_core_laws.cpp LIBS acs::core)
+acs_add_gtest(test_core_passes SOURCES test_core_passes.cpp LIBS acs::core)
 
 # The simulator's tests need the simulator (ACS_BUILD_SIM=OFF, e.g. a cross build without its
 # arm64 dependencies, leaves them out).

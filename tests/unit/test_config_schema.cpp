@@ -273,6 +273,32 @@ TEST(ConfigBounds, AnglesAndRangesArePhysical) {  // item 11
                  "guidance.elevation_mask_deg", "elevation_mask_deg = 75.0");
 }
 
+TEST(ConfigBounds, PassPolicyNameAndPredictionBudget) {  // issue 13 item 2
+  const std::string mask = "elevation_mask_deg = 5.0";
+  expect_refused(edit(base_config(), mask, mask + "\npolicy = \"follow\""), "guidance.policy",
+                 "policy = \"follow\"", "track");
+  // A pass policy needs a ground station and navigation-based pointing.
+  expect_refused(edit(edit(base_config(), mask, mask + "\npolicy = \"hold\""),
+                      "use_measured_q_B = false", "use_measured_q_B = true"),
+                 "guidance.policy", "policy = \"hold\"");
+  // At 2 Hz one 1 s step per cycle covers 2 s of prediction per second: a 6000 s search
+  // takes 3000 s, twice that exceeds 6000 s − the 300 s lead.
+  const std::string slow = edit(edit(base_config(), "rate_hz = 10.0", "rate_hz = 2.0"),
+                                "deadline_s = 1.0", "deadline_s = 2.0");
+  const std::string pass = mask + "\npolicy = \"preposition\"\nprediction_horizon_s = 6000.0\n"
+                           "prediction_step_s = 1.0\nprediction_steps_per_cycle = 1";
+  expect_refused(edit(slow, mask, pass), "guidance.prediction_horizon_s",
+                 "prediction_horizon_s = 6000.0", "budget cannot cover the horizon");
+  TaskConfig cfg;
+  expect_accepted(edit(edit(slow, mask, pass), "prediction_steps_per_cycle = 1",
+                       "prediction_steps_per_cycle = 4"),
+                  cfg);
+  EXPECT_EQ(cfg.controller.guidance.policy, acs::PassPolicy::kPreposition);
+  EXPECT_DOUBLE_EQ(cfg.controller.control_period_s, 0.5);
+  expect_refused(edit(base_config(), mask, mask + "\npolicy = \"preposition\"\npreposition_lead_s = 0.5"),
+                 "guidance.preposition_lead_s", "preposition_lead_s = 0.5");
+}
+
 TEST(ConfigBounds, DomainWithinTheSecurityPermissions) {  // item 13
   expect_refused(edit(base_config(), "domain_id = 0", "domain_id = 231"), "dds.domain_id",
                  "domain_id = 231", "[0, 230]");

@@ -536,9 +536,14 @@ TEST(ControllerHeap, CounterSeesAllocations) {
 }
 
 TEST(ControllerHeap, NoAllocationIn10000StepsOfEachMode) {
-  for (int mode = 0; mode < 4; ++mode) {
+  // Modes 0..3, then STABILIZE with the pass policies hold (4) and preposition (5: the
+  // prediction runs every step).
+  for (int mode = 0; mode < 6; ++mode) {
     Controller ctl;
     ControllerParams p = example1_params();
+    if (mode >= 4) {
+      p.guidance.policy = mode == 4 ? acs::PassPolicy::kHold : acs::PassPolicy::kPreposition;
+    }
     ASSERT_EQ(ctl.configure(p).status, Status::kOk);
     ControllerOutputs out;
     std::int64_t t = 0;
@@ -548,7 +553,7 @@ TEST(ControllerHeap, NoAllocationIn10000StepsOfEachMode) {
     if (mode == 2) {
       (void)ctl.request_reorient(1500.0, p.e_B, Vec3::Zero());
     } else {
-      (void)ctl.request_mode(static_cast<Mode>(mode));
+      (void)ctl.request_mode(static_cast<Mode>(mode >= 4 ? 1 : mode));
     }
     for (int i = 0; i < 10000; ++i) {
       ControllerInputs in = valid_inputs(t += dt);
@@ -559,8 +564,11 @@ TEST(ControllerHeap, NoAllocationIn10000StepsOfEachMode) {
       ctl.step(in, out);
     }
     const std::uint64_t n = acs::test::stop_counting_allocations();
-    EXPECT_EQ(n, 0u) << "mode " << acs::to_string(static_cast<Mode>(mode));
-    EXPECT_EQ(out.mode, static_cast<Mode>(mode));
+    EXPECT_EQ(n, 0u) << "case " << mode;
+    EXPECT_EQ(out.mode, static_cast<Mode>(mode >= 4 ? 1 : mode));
+    if (mode == 5) {
+      EXPECT_GT(ctl.counters().pass_searches, 0u);  // the prediction did run
+    }
   }
 }
 

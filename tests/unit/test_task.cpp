@@ -45,7 +45,8 @@ bool parse(const std::string& text, TaskConfig& cfg, ConfigError& err) {
 }
 
 TEST(TaskConfig, ShippedConfigurationsLoad) {
-  for (const char* name : {"acs.toml", "acs-example2.toml", "acs-realistic.toml"}) {
+  for (const char* name : {"acs.toml", "acs-example2.toml", "acs-realistic.toml", "acs-pass.toml",
+                           "acs-pass-svalbard.toml"}) {
     TaskConfig cfg;
     ConfigError err;
     const std::string path = std::string(ACS_SOURCE_DIR) + "/config/" + name;

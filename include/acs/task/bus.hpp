@@ -30,6 +30,9 @@ inline constexpr std::uint32_t kSensorNavValid = 8;
 // The writer restarts its stream with this sample: its sequence and time start again. The
 // executive honours it only on a sample whose data pass validation.
 inline constexpr std::uint32_t kSensorStreamRestart = 16;
+// The attitude / the navigation fix carries its measurement time (attitude_t_ns, nav_t_ns).
+inline constexpr std::uint32_t kSensorAttitudeTime = 32;
+inline constexpr std::uint32_t kSensorNavTime = 64;
 
 struct SensorSampleMsg {
   std::uint64_t sequence = 0;        // strictly increasing per writer
@@ -40,6 +43,8 @@ struct SensorSampleMsg {
   Vec3 r_G_m = Vec3::Zero();         // navigation position, Greenwich frame
   Vec3 v_G_m_s = Vec3::Zero();       // navigation velocity relative to G
   std::uint32_t flags = 0;           // kSensor* bits
+  std::int64_t attitude_t_ns = 0;    // kSensorAttitudeTime: when lambda_IB was measured
+  std::int64_t nav_t_ns = 0;         // kSensorNavTime: the navigation fix's time
 };
 
 struct TorqueCommandMsg {
@@ -93,6 +98,13 @@ struct ControllerHealthMsg {
   double elevation_rad = 0.0;
   double range_m = 0.0;
   double range_rate_m_s = 0.0;
+  // The pass policy (acs::PassPhase) and the next predicted pass (guidance.policy
+  // "preposition"; next_aos_valid false without one).
+  std::uint8_t pass_phase = 0;
+  bool next_aos_valid = false;
+  double next_aos_s = 0.0;
+  double next_los_s = 0.0;
+  double next_max_elevation_rad = 0.0;
 };
 
 template <typename T>

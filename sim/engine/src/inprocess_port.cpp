@@ -14,7 +14,11 @@ acs::task::SensorSampleMsg to_bus(const SensorSample& s) {
   m.flags = (s.omega_valid ? acs::task::kSensorOmegaValid : 0U) |
             (s.attitude_valid ? acs::task::kSensorAttitudeValid : 0U) |
             (s.q_B_valid ? acs::task::kSensorQBValid : 0U) |
-            (s.nav_valid ? acs::task::kSensorNavValid : 0U);
+            (s.nav_valid ? acs::task::kSensorNavValid : 0U) |
+            (s.attitude_time_valid ? acs::task::kSensorAttitudeTime : 0U) |
+            (s.nav_time_valid ? acs::task::kSensorNavTime : 0U);
+  m.attitude_t_ns = s.attitude_t_ns;
+  m.nav_t_ns = s.nav_t_ns;
   return m;
 }
 

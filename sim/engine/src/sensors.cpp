@@ -191,6 +191,8 @@ SensorSample SensorSuite::sample(const TruthSnapshot& truth) {
       q = (q * dq).normalized();
     }
     held_.lambda_IB = q;
+    held_.attitude_time_valid = config_.star_tracker.time_tagged;
+    held_.attitude_t_ns = held_.attitude_time_valid ? std::llround(tr.t_s * 1e9) : 0;
     held_.attitude_valid = !dropout(star_);
     counters_.star_tracker_dropouts += held_.attitude_valid ? 0 : 1;
   }
@@ -228,6 +230,8 @@ SensorSample SensorSuite::sample(const TruthSnapshot& truth) {
     }
     held_.r_G_m = r;
     held_.v_G_m_s = v;
+    held_.nav_time_valid = n.time_tagged;
+    held_.nav_t_ns = held_.nav_time_valid ? std::llround(tr.t_s * 1e9) : 0;
     held_.nav_valid = !dropout(nav_);
     counters_.navigation_dropouts += held_.nav_valid ? 0 : 1;
   }

@@ -187,6 +187,11 @@ const StepRecord& Simulation::step() {
     terminal_pending_ = false;
   }
   acc_.max_torque_Nm = std::fmax(acc_.max_torque_Nm, applied.cwiseAbs().maxCoeff());
+  if (acc_.station && rec_.visible && !acc_.passes.empty()) {
+    Summary::Pass& p = acc_.passes.back();
+    p.max_torque_Nm = std::fmax(p.max_torque_Nm, applied.cwiseAbs().maxCoeff());
+    p.saturated_steps += rec_.saturated ? 1 : 0;
+  }
   if (!done() && step_ + 1 < total_steps_) {
     acc_.torque_energy += applied.squaredNorm() * dt;
   }
@@ -217,6 +222,7 @@ void Simulation::note_visibility(double t) {
     p.aos_s = t;
     p.aos_in_run = step_ > 0;
     p.worst_psi_t_s = t;
+    p.psi_aos_deg = rec_.psi_deg;
     acc_.passes.push_back(p);
   }
   was_visible_ = true;

@@ -258,6 +258,10 @@ const Row kRows[] = {
      ACS_VEC3(spec.sim.sensors.star_tracker.noise_sigma_rad, Kind::kRealOrVec3), .min = 0.0,
      .max = kPi, .unit = "rad", .need = Need::kOptional,
      .doc = "attitude noise about each body axis (a number: every axis)"},
+    {.section = "sensors.star_tracker", .key = "time_tagged",
+     ACS_BOOL(spec.sim.sensors.star_tracker.time_tagged), .need = Need::kOptional,
+     .doc = "the sample carries the attitude's measurement time (SENSOR_ATTITUDE_TIME): the "
+            "controller propagates it to the sample time; false: taken as current"},
     ACS_TIMING(direction),
     {.section = "sensors.direction", .key = "noise_sigma_rad",
      ACS_REAL(spec.sim.sensors.direction.noise_sigma_rad), .min = 0.0, .max = kPi, .unit = "rad",
@@ -275,6 +279,10 @@ const Row kRows[] = {
     {.section = "sensors.navigation", .key = "velocity_sigma_m_s",
      ACS_REAL(spec.sim.sensors.navigation.velocity_sigma_m_s), .min = 0.0, .max = 1e3,
      .unit = "m/s", .need = Need::kOptional, .doc = "velocity noise per axis"},
+    {.section = "sensors.navigation", .key = "time_tagged",
+     ACS_BOOL(spec.sim.sensors.navigation.time_tagged), .need = Need::kOptional,
+     .doc = "the sample carries the fix's time (SENSOR_NAV_TIME): the controller propagates "
+            "it to the sample time; false: taken as current"},
     // [actuator]
     {.section = "actuator", .key = "torque_limit_Nm",
      ACS_VEC3(spec.sim.actuator.torque_limit_Nm, Kind::kRealOrVec3), .min = 0.0, .max = 1e4,

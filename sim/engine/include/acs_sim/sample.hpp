@@ -20,6 +20,12 @@ struct SensorSample {
   bool attitude_valid = false;
   bool q_B_valid = false;
   bool nav_valid = false;
+  // The star tracker's / the navigation receiver's measurement time, when the sensor
+  // time-tags its output ([sensors.*] time_tagged): IDL SENSOR_ATTITUDE_TIME / SENSOR_NAV_TIME.
+  bool attitude_time_valid = false;
+  std::int64_t attitude_t_ns = 0;
+  bool nav_time_valid = false;
+  std::int64_t nav_t_ns = 0;
 };
 
 struct TorqueReply {

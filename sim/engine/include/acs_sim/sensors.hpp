@@ -34,6 +34,7 @@ struct GyroConfig {
 struct StarTrackerConfig {
   SensorTiming timing{};
   Vec3 noise_sigma_rad = Vec3::Zero();    // small-angle attitude noise about each body axis
+  bool time_tagged = false;               // the sample carries the measurement time
 };
 
 struct DirectionSensorConfig {
@@ -47,6 +48,7 @@ struct NavigationConfig {
   SensorTiming timing{};
   double position_sigma_m = 0.0;          // per axis, Greenwich frame
   double velocity_sigma_m_s = 0.0;
+  bool time_tagged = false;               // the sample carries the fix's time
 };
 
 struct SensorConfig {

@@ -99,6 +99,9 @@ struct Summary {
     double max_elevation_deg = -90.0;
     double worst_psi_deg = 0.0;     // Ψ over the visible steps
     double worst_psi_t_s = 0.0;
+    double psi_aos_deg = 0.0;       // Ψ at the first visible step
+    double max_torque_Nm = 0.0;     // largest |M_i| applied over the visible steps
+    std::uint64_t saturated_steps = 0;  // visible steps whose command the controller scaled
     bool aos_in_run = true;         // false: already visible at the run's start
     bool los_in_run = true;         // false: still visible at the run's end
   };
