@@ -171,7 +171,9 @@ ValidationResult validate(const ControllerParams& p) noexcept {
     // A pass exists for a ground station only; and the direction sensor sees the station
     // only during one, so the held and planned directions come from navigation and attitude.
     if (g.kind != GuidanceKind::kGroundStation || p.use_measured_q_B) {
-      return bad(Status::kBadGuidance, "guidance.policy");
+      return ValidationResult{Status::kBadGuidance, "guidance.policy",
+                              "hold and preposition need kind = ground_station and "
+                              "use_measured_q_B = false"};
     }
     if (!(g.hold_q_I.isZero(0.0) || is_unit(g.hold_q_I, 1e-6))) {
       return bad(all_finite(g.hold_q_I) ? Status::kNotUnit : Status::kNonFinite,
