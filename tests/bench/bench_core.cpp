@@ -30,23 +30,9 @@ acs::ControllerInputs at(std::int64_t i) {
   return in;
 }
 
-void BM_StepStabilizeGroundStation(benchmark::State& state) {
+// Controller::step in STABILIZE with parameter set p, one sample per iteration.
+void step_stabilize(benchmark::State& state, const acs::ControllerParams& p) {
   acs::Controller c;
-  (void)c.configure(acs::bench::example1_params());
-  acs::ControllerOutputs out;
-  std::int64_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(c.step(at(i++), out));
-    benchmark::DoNotOptimize(out.torque_B_Nm.data());
-  }
-}
-BENCHMARK(BM_StepStabilizeGroundStation);
-
-// The traditional peer (issue 6): the same step with the Lyapunov law on Euler's equations.
-void BM_StepStabilizeGroundStationLyapunov(benchmark::State& state) {
-  acs::Controller c;
-  acs::ControllerParams p = acs::bench::example1_params();
-  p.law = acs::StabilizationLaw::kLyapunov;
   (void)c.configure(p);
   acs::ControllerOutputs out;
   std::int64_t i = 0;
@@ -54,22 +40,27 @@ void BM_StepStabilizeGroundStationLyapunov(benchmark::State& state) {
     benchmark::DoNotOptimize(c.step(at(i++), out));
     benchmark::DoNotOptimize(out.torque_B_Nm.data());
   }
+}
+
+void BM_StepStabilizeGroundStation(benchmark::State& state) {
+  step_stabilize(state, acs::bench::example1_params());
+}
+BENCHMARK(BM_StepStabilizeGroundStation);
+
+// The traditional peer (issue 6): the same step with the Lyapunov law on Euler's equations.
+void BM_StepStabilizeGroundStationLyapunov(benchmark::State& state) {
+  acs::ControllerParams p = acs::bench::example1_params();
+  p.law = acs::StabilizationLaw::kLyapunov;
+  step_stabilize(state, p);
 }
 BENCHMARK(BM_StepStabilizeGroundStationLyapunov);
 
 // STABILIZE with guidance.policy "preposition": the pass prediction's propagation steps
 // (prediction.steps_per_cycle = 4 by default) are part of every step.
 void BM_StepPreposition(benchmark::State& state) {
-  acs::Controller c;
   acs::ControllerParams p = acs::bench::example1_params();
   p.guidance.policy = acs::PassPolicy::kPreposition;
-  (void)c.configure(p);
-  acs::ControllerOutputs out;
-  std::int64_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(c.step(at(i++), out));
-    benchmark::DoNotOptimize(out.torque_B_Nm.data());
-  }
+  step_stabilize(state, p);
 }
 BENCHMARK(BM_StepPreposition);
 
