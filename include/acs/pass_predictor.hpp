@@ -8,14 +8,14 @@
 // velocities by bisection (kRefineIterations halvings of the step: 20 s / 2^24 ≈ 1.2 µs).
 //
 // The search is incremental: advance() takes at most `steps_per_cycle` Runge–Kutta steps (and
-// at most one refinement per crossing), so its cost per control cycle is bounded whatever
-// the horizon; a search over horizon_s needs ceil(horizon_s / (step_s · steps_per_cycle))
-// calls. No heap, no exceptions.
+// at most two refinements: the AOS's and the LOS's), so its cost per control cycle is
+// bounded whatever the horizon; a search over horizon_s needs
+// ceil(horizon_s / (step_s · steps_per_cycle)) calls. No heap, no exceptions.
 //
-// The model is two-body: the truth's J2 moves a LEO pass's AOS by a few seconds over one
-// orbit (docs/passes.md gives the measured figures), which is why the controller searches
-// again continuously and plans the slew onto the pass from a search started at most one
-// search latency before it.
+// The model is two-body. Against the simulator's J2 truth, searches started 1000–1800 s
+// ahead put AOS within 1.3 s and LOS within 5.1 s (docs/passes.md); the controller searches
+// again from every fresh fix once a search is done, so the slew onto a pass is planned from a
+// search started at most one search latency before it.
 #pragma once
 
 #include <cstdint>

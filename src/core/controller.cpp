@@ -628,6 +628,10 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
       fault_safe_ = false;
       active_ = commanded_;
       ++counters_.recoveries;
+      // A slew onto a pass planned before SAFE started from a state that is gone: decided
+      // again at this step, from the state measured now.
+      slew_for_aos_ = false;
+      pass_plan_.clear();
       if (commanded_ == Mode::kReorient && plan_.valid() && !reorient_pending_ &&
           plan_.t1_s() - s.t_s >= p_.planner.min_duration_s) {
         // Replan from the state measured now to the same terminal conditions.

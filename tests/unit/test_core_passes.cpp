@@ -278,7 +278,9 @@ struct PolicyRun {
 };
 
 // Steps the controller at 10 Hz over [t0, t1] with exact navigation and Λ_IB = identity.
-PolicyRun fly(const ControllerParams& p, const CircularOrbit& o, double t0, double t1) {
+// Samples in [bad_from, bad_to) have no gyro rate (unusable: SAFE after 5).
+PolicyRun fly(const ControllerParams& p, const CircularOrbit& o, double t0, double t1,
+              double bad_from = 0.0, double bad_to = 0.0) {
   Controller c;
   EXPECT_EQ(c.configure(p).status, Status::kOk);
   PolicyRun run;
@@ -290,6 +292,7 @@ PolicyRun fly(const ControllerParams& p, const CircularOrbit& o, double t0, doub
     ControllerInputs in;
     in.t_ns = t_ns;
     in.omega_valid = in.attitude_valid = in.nav_valid = true;
+    in.omega_valid = !(t >= bad_from && t < bad_to);
     o.earth_fixed(t, p.guidance.earth, in.r_G_m, in.v_G_m_s);
     ControllerOutputs out;
     c.step(in, out);
@@ -375,6 +378,26 @@ TEST(PassPolicy, PrepositionHoldsTheAosDirectionSlewsOntoThePassAndTracksIt) {
   EXPECT_EQ(run.counters.pass_late_acquisitions, 0u);
   EXPECT_GT(run.counters.pass_searches, 100u);
   EXPECT_GT(after_los_preposition, 2000);  // pre-positioned for the next pass after LOS
+}
+
+TEST(PassPolicy, SafeDuringTheSlewPlansItAgainFromTheStateAfterRecovery) {
+  TruePass pass;
+  const CircularOrbit o = pass_orbit(pass);
+  const ControllerParams p = pass_params(PassPolicy::kPreposition);
+  // 10 s without rates in the middle of the slew: SAFE, then recovery 0.5 s after.
+  const PolicyRun run = fly(p, o, pass.aos - 600.0, pass.aos + 60.0, pass.aos - 150.0,
+                            pass.aos - 140.0);
+  EXPECT_EQ(run.counters.safe_entries, 1u);
+  EXPECT_EQ(run.counters.recoveries, 1u);
+  EXPECT_EQ(run.counters.pass_slews, 2u);  // the first, and the one planned after SAFE
+  double first_track = -1.0;
+  for (const PolicyRun::Row& r : run.rows) {
+    if (r.t > pass.aos - 139.0 && r.t < pass.aos - 0.2) {
+      EXPECT_EQ(r.phase, PassPhase::kSlew) << "t = " << r.t;
+    }
+    if (r.phase == PassPhase::kTrack && first_track < 0.0) first_track = r.t;
+  }
+  EXPECT_NEAR(first_track, pass.aos, 0.15);
 }
 
 TEST(PassPolicy, HoldKeepsTheConfiguredDirectionThenTheLastLineOfSight) {
