@@ -17,12 +17,12 @@ std::string fmt_g(double v) {
 }
 
 void add_campaign_options(CLI::App& app, Options& o) {
-  const char* g = "Monte Carlo campaign (in process; see README)";
+  const char* g = "Monte Carlo campaign (in process; see docs/campaigns.md)";
   CampaignOptions& c = o.campaign;
   CampaignRanges& r = c.ranges;
   app.add_option("--campaign", c.cases,
                  "Run N perturbed cases of the scenario and write campaign.json, campaign.csv "
-                 "and settle_hist.png into --out")
+                 "and a histogram (settle_hist.png, or pass_psi_hist.png) into --out")
       ->group(g)->type_name("N")->check(CLI::Range(1ull, 10000000ull));
   app.add_option("--jobs,-j", c.jobs, "Campaign threads (default: every core)")
       ->group(g)->type_name("J")->check(CLI::Range(1u, 256u));
@@ -32,7 +32,9 @@ void add_campaign_options(CLI::App& app, Options& o) {
                  "Psi must be below the threshold by this time (default: the run's end)")
       ->group(g)->type_name("S")->check(CLI::Range(1e-9, kMaxDurationS));
   app.add_option("--case-seed", o.case_seed,
-                 "Rerun one campaign case alone (with full outputs) from the seed in its report")
+                 "Rerun one campaign case alone (with full outputs) from the seed in its report; "
+                 "with the kind and the same non-default campaign options (the report's rerun "
+                 "command has them)")
       ->group(g)->type_name("SEED");
   app.add_option("--campaign-rate-max", r.rate_max_rad_s, "Initial rate |w0| uniform in [0, X] rad/s")
       ->group(g)->capture_default_str();
@@ -56,6 +58,56 @@ void add_campaign_options(CLI::App& app, Options& o) {
   app.add_flag("--campaign-fixed-attitude", o.fixed_attitude,
                "Keep the scenario's initial attitude and rate")->group(g);
   app.add_flag("--campaign-fixed-target", o.fixed_target, "Keep the scenario's target")->group(g);
+
+  // The pass kind (docs/campaigns.md).
+  PassRanges& p = c.pass;
+  app.add_option("--campaign-kind", o.campaign_kind,
+                 "stabilize: perturb the scenario, success = psi settles by the deadline (or the "
+                 "Theorem 2 terminal error for a scenario with a REORIENT); passes: also draw "
+                 "orbit, station and epoch, run each case over its first ground-station pass, "
+                 "success = worst psi <= the threshold while visible (needs a ground station)")
+      ->group(g)->type_name("KIND")->check(CLI::IsMember({"stabilize", "passes"}))
+      ->capture_default_str();
+  app.add_option("--campaign-altitude-min-km", p.altitude_min_km,
+                 "passes: altitude U[min, max] km above the plant's Earth radius")
+      ->group(g)->capture_default_str();
+  app.add_option("--campaign-altitude-max-km", p.altitude_max_km,
+                 "passes: altitude U[min, max] km")->group(g)->capture_default_str();
+  app.add_option("--campaign-eccentricity-max", p.eccentricity_max, "passes: e U[0, X]")
+      ->group(g)->capture_default_str();
+  app.add_option("--campaign-inclination-min-deg", p.inclination_min_deg,
+                 "passes: inclination U[min, max] deg")->group(g)->capture_default_str();
+  app.add_option("--campaign-inclination-max-deg", p.inclination_max_deg,
+                 "passes: inclination U[min, max] deg")->group(g)->capture_default_str();
+  app.add_option("--campaign-pre-aos-s", p.pre_aos_s,
+                 "passes: each run starts this long before its AOS (time to acquire from the "
+                 "initial attitude; docs/campaigns.md)")->group(g)->capture_default_str();
+  app.add_option("--campaign-post-los-s", p.post_los_s,
+                 "passes: each run ends this long after its LOS")->group(g)->capture_default_str();
+  app.add_option("--campaign-pass-search-s", p.search_s,
+                 "passes: a draw whose first AOS is not found within this is redrawn")
+      ->group(g)->capture_default_str();
+}
+
+// Options only for one campaign kind.
+const char* const kPassOnly[] = {"--campaign-altitude-min-km",     "--campaign-altitude-max-km",
+                                 "--campaign-eccentricity-max",    "--campaign-inclination-min-deg",
+                                 "--campaign-inclination-max-deg", "--campaign-pre-aos-s",
+                                 "--campaign-post-los-s",          "--campaign-pass-search-s"};
+const char* const kStabilizeOnly[] = {"--campaign-deadline", "--campaign-antipodal-cone"};
+const char* const kCampaignOnly[] = {
+    "--jobs",  "--campaign-seed", "--campaign-deadline", "--campaign-rate-max",
+    "--campaign-inertia-spread", "--campaign-inertia-products", "--campaign-noise-scale",
+    "--campaign-torque-scale-min", "--campaign-torque-scale-max", "--campaign-lat-max",
+    "--campaign-antipodal-cone", "--campaign-fixed-attitude", "--campaign-fixed-target",
+    "--campaign-kind"};
+
+std::string join_names(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& n : v) {
+    s += (s.empty() ? "" : ", ") + n;
+  }
+  return s;
 }
 
 }  // namespace
@@ -162,6 +214,19 @@ int parse_options(int argc, char** argv, Options& o) {
   o.campaign_seed_given = app.count("--campaign-seed") > 0;
   o.campaign.ranges.randomize_attitude = !o.fixed_attitude;
   o.campaign.ranges.randomize_target = !o.fixed_target;
+  parse_campaign_kind(o.campaign_kind, o.campaign.kind);  // CLI11 checked the name
+  for (const char* n : kCampaignOnly) {
+    if (app.count(n) > 0) o.campaign_options_given.emplace_back(n);
+  }
+  for (const char* n : kPassOnly) {
+    if (app.count(n) > 0) {
+      o.pass_options_given.emplace_back(n);
+      o.campaign_options_given.emplace_back(n);
+    }
+  }
+  for (const char* n : kStabilizeOnly) {
+    if (app.count(n) > 0) o.stabilize_options_given.emplace_back(n);
+  }
   return -1;
 }
 
@@ -191,6 +256,11 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
     o.out_dir = "out/" + spec.name;
   }
   CampaignOptions& c = o.campaign;
+  const bool passes = c.kind == CampaignKind::kPasses;
+  if (c.cases == 0 && o.case_seed == 0 && !o.campaign_options_given.empty()) {
+    return fail(join_names(o.campaign_options_given) +
+                ": campaign options need --campaign N (or --case-seed SEED to rerun one case)");
+  }
   if (c.cases > 0 || o.case_seed != 0) {
     if (o.dds() || o.faults.any()) {
       return fail("--campaign/--case-seed run in process, without --fault-*");
@@ -199,6 +269,23 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
     if (!c.ranges.validate(&why)) {
       return fail(why);
     }
+    if (passes) {
+      if (!o.stabilize_options_given.empty()) {
+        return fail(join_names(o.stabilize_options_given) +
+                    ": only for --campaign-kind stabilize (a pass campaign's criterion is the "
+                    "worst psi over each visible window)");
+      }
+      if (o.duration_given) {
+        return fail("--duration: --campaign-kind passes sets each case's run from its pass "
+                    "(--campaign-pre-aos-s before AOS to --campaign-post-los-s after LOS)");
+      }
+      if (!c.pass.validate(&why) || !check_pass_base(spec, c.pass, &why)) {
+        return fail(why);
+      }
+    } else if (!o.pass_options_given.empty()) {
+      return fail(join_names(o.pass_options_given) + ": only for --campaign-kind passes");
+    }
+    c.duration_override_s = o.duration_given ? o.duration_s : 0.0;
   }
   if (c.cases > 0) {
     if (o.case_seed != 0) {
@@ -215,7 +302,8 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
   if (o.case_seed != 0) {
     ScenarioSpec one;
     std::string why;
-    if (!perturb_case(spec, c.ranges, o.case_seed, one, &why)) {
+    if (passes ? !perturb_pass_case(spec, c.ranges, c.pass, o.case_seed, one, &why)
+               : !perturb_case(spec, c.ranges, o.case_seed, one, &why)) {
       return fail("--case-seed " + std::to_string(o.case_seed) + ": " + why);
     }
     spec = one;

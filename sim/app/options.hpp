@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "acs_sim/fault_injector.hpp"
 #include "acs_sim/scenario.hpp"
@@ -44,6 +45,10 @@ struct Options {
   std::uint64_t case_seed = 0;
   bool fixed_attitude = false;
   bool fixed_target = false;
+  std::string campaign_kind = "stabilize";        // --campaign-kind
+  std::vector<std::string> campaign_options_given;  // every --campaign-* option on the line
+  std::vector<std::string> pass_options_given;      // those only for --campaign-kind passes
+  std::vector<std::string> stabilize_options_given; // those only for --campaign-kind stabilize
 
   bool dds() const { return controller != "in-process"; }
 };

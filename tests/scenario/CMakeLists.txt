@@ -20,15 +20,18 @@ target_compile_definitions(test_scenario_cli PRIVATE ACS_SOURCE_DIR="${PROJECT_S
 add_dependencies(test_scenario_cli acs_sim)
 
 # Monte Carlo campaigns (acs_sim --campaign): a few hundred cases by default, 10 000 under
-# the label "long" (tests/run.sh -L long).
-foreach(_mc IN ITEMS "test_campaign;300;scenario" "test_campaign_long;10000;long")
+# the label "long" (tests/run.sh -L long). Columns: test, stabilization cases (the
+# reorientation campaign runs half as many), pass cases (--campaign-kind passes), label.
+foreach(_mc IN ITEMS "test_campaign;300;300;scenario" "test_campaign_long;10000;10000;long")
   list(GET _mc 0 _name)
   list(GET _mc 1 _cases)
-  list(GET _mc 2 _label)
+  list(GET _mc 2 _pass_cases)
+  list(GET _mc 3 _label)
   acs_add_gtest(${_name} SOURCES test_campaign.cpp ../support/process.cpp
     LIBS nlohmann_json::nlohmann_json LABELS ${_label})
   target_compile_definitions(${_name} PRIVATE ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ACS_CAMPAIGN_CASES=${_cases})
+    ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ACS_CAMPAIGN_CASES=${_cases}
+    ACS_PASS_CAMPAIGN_CASES=${_pass_cases})
   add_dependencies(${_name} acs_sim)
 endforeach()
 
