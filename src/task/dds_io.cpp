@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "dds/ddsi/ddsi_serdata.h"
+
 namespace acs::task {
 
 namespace {
@@ -395,23 +397,56 @@ void DdsIo::close() noexcept {
   alive_.store(0);
 }
 
+void DdsIo::release(Refs& r) noexcept {
+  for (std::uint32_t i = 0; i < r.n && i < kMaxTake; ++i) {
+    if (r.d[i] != nullptr) {
+      ddsi_serdata_unref(r.d[i]);
+      r.d[i] = nullptr;
+    }
+  }
+  r.n = 0;
+}
+
+bool DdsIo::pins_pending() const noexcept {
+  for (const Pin& p : pins_) {
+    if (p.enabled && p.pending.load(std::memory_order_relaxed)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 template <typename T>
-int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info) noexcept {
+int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info,
+                Refs* refs) noexcept {
+  if (refs != nullptr) {
+    refs->n = 0;
+  }
   if (reader <= 0) {
     return -1;
   }
   if (max > kMaxTake) {
     max = kMaxTake;
   }
-  for (std::uint32_t i = 0; i < max; ++i) {
-    ptrs_[i] = &out[i];
+  dds_return_t n = 0;
+  if (refs == nullptr) {
+    for (std::uint32_t i = 0; i < max; ++i) {
+      ptrs_[i] = &out[i];
+    }
+    n = dds_take(reader, ptrs_, infos_, max, max);
+  } else {
+    // By reference: the reader's history hands its reference to each serdata over to refs
+    // (nothing is freed here); the data are deserialized into out below.
+    n = dds_takecdr(reader, refs->d, max, infos_, DDS_ANY_STATE);
+    refs->n = n > 0 ? static_cast<std::uint32_t>(n) : 0;
   }
-  const dds_return_t n = dds_take(reader, ptrs_, infos_, max, max);
   if (n < 0) {
     return -1;
   }
-  if (Pin* pin = pin_of(reader)) {
-    resolve(*pin);  // only when a writer is waiting for its verdict
+  if (refs == nullptr) {
+    if (Pin* pin = pin_of(reader)) {
+      resolve(*pin);  // only when a writer is waiting for its verdict
+    }
   }
   const std::int64_t now = info != nullptr ? dds_time() : 0;
   // Compact: keep only valid data (a dispose or unregister carries none), oldest first.
@@ -421,7 +456,12 @@ int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info) 
     if (!infos_[i].valid_data) {
       continue;
     }
-    if (valid != i) {
+    if (refs != nullptr) {
+      // Fixed-size @final types: deserialization writes into out only, allocates nothing.
+      if (!ddsi_serdata_to_sample(refs->d[i], &out[valid], nullptr, nullptr)) {
+        continue;  // not decodable (cannot happen for a matched type): dropped
+      }
+    } else if (valid != i) {
       std::memcpy(&out[valid], &out[i], sizeof(T));
     }
     last_source_ns_ = infos_[i].source_timestamp;
@@ -435,17 +475,19 @@ int DdsIo::take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info) 
   return valid;
 }
 
-int DdsIo::take_samples(acs_msg_SensorSample* out, std::uint32_t max, TakeInfo* info) noexcept {
-  return take(sample_reader_, out, max, info);
+int DdsIo::take_samples(acs_msg_SensorSample* out, std::uint32_t max, TakeInfo* info,
+                        Refs* refs) noexcept {
+  return take(sample_reader_, out, max, info, refs);
 }
-int DdsIo::take_mode_commands(acs_msg_ModeCommand* out, std::uint32_t max, TakeInfo* info) noexcept {
-  return take(mode_reader_, out, max, info);
+int DdsIo::take_mode_commands(acs_msg_ModeCommand* out, std::uint32_t max, TakeInfo* info,
+                              Refs* refs) noexcept {
+  return take(mode_reader_, out, max, info, refs);
 }
 int DdsIo::take_torques(acs_msg_TorqueCommand* out, std::uint32_t max, TakeInfo* info) noexcept {
-  return take(torque_reader_, out, max, info);
+  return take(torque_reader_, out, max, info, nullptr);
 }
 int DdsIo::take_health(acs_msg_ControllerHealth* out, std::uint32_t max, TakeInfo* info) noexcept {
-  return take(health_reader_, out, max, info);
+  return take(health_reader_, out, max, info, nullptr);
 }
 bool DdsIo::writer_matched(WriterKind kind, std::uint64_t writer) noexcept {
   const dds_entity_t r = kind == WriterKind::kSample   ? sample_reader_

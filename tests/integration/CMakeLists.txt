@@ -6,6 +6,90 @@ add_executable(acs_task_probe ${PROJECT_SOURCE_DIR}/src/task/main.cpp alloc_prob
 target_link_libraries(acs_task_probe PRIVATE acs::task_dds ${CMAKE_DL_LIBS})
 # The probe names the calling code in its report: export the executable's symbols.
 set_target_properties(acs_task_probe PROPERTIES ENABLE_EXPORTS ON)
+
+# The probe over the paths LoopbackHeap.NoAllocationOnTheControlThreadAfterWarmup
+# (test_loopback.cpp: Example 1 in lockstep) does not take: operator commands after the
+# warm-up (lockstep, Example 2 with mode commands from t = 100 s on), and realtime at 50 Hz with
+# a sample every tick, then the link lost with the simulator still on the bus (a SAFE zero
+# torque every tick). Each run is acs_task_probe against acs_sim on a domain of its own
+# (60, 61) with a discovery tag of its own (random per run, as sim/loopback.sh); it passes when
+# both exit 0 and the probe printed PASS (0 allocations on the control thread after the
+# warm-up; docs/allocations.md). The probe exits 3 otherwise.
+set(_acs_probe_dir ${CMAKE_CURRENT_BINARY_DIR}/alloc_probe)
+file(MAKE_DIRECTORY ${_acs_probe_dir})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/config/scenarios/example1.toml
+  ${PROJECT_SOURCE_DIR}/config/scenarios/example2.toml ${PROJECT_SOURCE_DIR}/config/acs.toml)
+file(READ ${PROJECT_SOURCE_DIR}/config/scenarios/example2.toml _acs_s)
+string(REPLACE "name = \"example2\"" "name = \"alloc_probe_commands\"" _acs_s "${_acs_s}")
+string(REPLACE "\"../acs-example2.toml\"" "\"${PROJECT_SOURCE_DIR}/config/acs-example2.toml\""
+  _acs_s "${_acs_s}")
+file(WRITE ${_acs_probe_dir}/commands.toml "${_acs_s}
+# alloc-probe rows (tests/integration/CMakeLists.txt): commands after the warm-up (300 cycles)
+[[command]]
+t_s = 100.0
+mode = \"STANDBY\"
+[[command]]
+t_s = 200.0
+mode = \"STABILIZE\"
+[[command]]
+t_s = 300.0
+mode = \"SAFE\"
+[[command]]
+t_s = 400.0
+mode = \"STABILIZE\"
+[[command]]
+t_s = 500.0
+mode = \"REORIENT\"
+t1_s = 1200.0
+q_B_t1 = [0.25, 0.433012701892219, -0.866025403784439]
+")
+file(READ ${PROJECT_SOURCE_DIR}/config/acs.toml _acs_c)
+string(REPLACE "rate_hz = 10.0" "rate_hz = 50.0" _acs_c "${_acs_c}")
+file(WRITE ${_acs_probe_dir}/acs-50hz.toml "${_acs_c}")
+file(READ ${PROJECT_SOURCE_DIR}/config/scenarios/example1.toml _acs_s)
+string(REPLACE "name = \"example1\"" "name = \"alloc_probe_realtime\"" _acs_s "${_acs_s}")
+string(REPLACE "\"../acs.toml\"" "\"${_acs_probe_dir}/acs-50hz.toml\"" _acs_s "${_acs_s}")
+file(WRITE ${_acs_probe_dir}/realtime.toml "${_acs_s}")
+# run.sh TASK SIM SOURCE OUT DOMAIN lockstep|realtime SCENARIO TASK_CONFIG WARMUP LINGER_S [SIM_ARGS...]
+file(WRITE ${_acs_probe_dir}/run.sh [=[#!/bin/sh
+task=$1 sim=$2 src=$3 out=$4 dom=$5 mode=$6 scen=$7 cfg=$8 warm=$9
+shift 9
+linger=$1
+shift
+mkdir -p "$out" || exit 1
+tag="acs-allocprobe-$(id -u)-$$-$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')"
+export CYCLONEDDS_URI="file://$src/config/cyclonedds-loopback.xml,<Discovery><Tag>$tag</Tag></Discovery>"
+lock=""
+[ "$mode" = lockstep ] && lock=--lockstep
+"$task" --config "$cfg" --domain "$dom" $lock --alloc-probe-warmup "$warm" >"$out/task.log" 2>&1 &
+pid=$!
+trap 'kill -KILL $pid 2>/dev/null' EXIT
+"$sim" --scenario "$scen" --controller "dds-$mode" --domain "$dom" --out "$out" --no-plots \
+  --quiet "$@" >"$out/sim.log" 2>&1
+simrc=$?
+sleep "$linger"
+kill -TERM $pid
+wait $pid
+taskrc=$?
+trap - EXIT
+echo "domain $dom, tag $tag, sim exit $simrc, task exit $taskrc"
+grep -E "^alloc_probe:|acs_task: stopped" "$out/task.log"
+[ $simrc -eq 0 ] || { echo "acs_sim failed:"; tail -n 20 "$out/sim.log"; exit 1; }
+[ $taskrc -eq 0 ] || exit 1
+grep -q "^alloc_probe: counting on the control thread" "$out/task.log" || exit 1
+grep -q "^alloc_probe: PASS: 0 allocation" "$out/task.log"
+]=])
+add_test(NAME AllocProbe.LockstepCommandsAfterWarmup
+  COMMAND sh ${_acs_probe_dir}/run.sh $<TARGET_FILE:acs_task_probe> $<TARGET_FILE:acs_sim>
+          ${PROJECT_SOURCE_DIR} ${_acs_probe_dir}/commands 60 lockstep ${_acs_probe_dir}/commands.toml
+          ${PROJECT_SOURCE_DIR}/config/acs-example2.toml 300 0)
+add_test(NAME AllocProbe.RealtimeFiftyHertzThenLinkLoss
+  COMMAND sh ${_acs_probe_dir}/run.sh $<TARGET_FILE:acs_task_probe> $<TARGET_FILE:acs_sim>
+          ${PROJECT_SOURCE_DIR} ${_acs_probe_dir}/realtime 61 realtime ${_acs_probe_dir}/realtime.toml
+          ${_acs_probe_dir}/acs-50hz.toml 250 3 --duration 20 --time-scale 1)
+set_tests_properties(AllocProbe.LockstepCommandsAfterWarmup AllocProbe.RealtimeFiftyHertzThenLinkLoss
+  PROPERTIES LABELS integration TIMEOUT 300)
 endif()
 
 acs_add_gtest(test_loopback

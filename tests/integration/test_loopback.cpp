@@ -406,9 +406,10 @@ TEST(LoopbackHeap, NoAllocationOnTheControlThreadAfterWarmup) {
   stop_task(task, log);
   const std::string out = acs::test::read_file(log);
   EXPECT_NE(out.find("alloc_probe: counting on the control thread"), std::string::npos) << out;
-  // The project's code never allocates on the control thread. Cyclone's dds_take has been
-  // seen to allocate once in ~10 000 cycles under CPU load (it grows an internal pool); that
-  // is counted and printed, not hidden.
+  // Nothing allocates on the control thread, Cyclone included: the control thread takes by
+  // reference and hands the torques and the loans' release to the bus's output thread, so it
+  // never touches Cyclone's free lists (docs/allocations.md). The probe also counts the
+  // control thread's calls into Cyclone's write and take paths and fails on any.
   const std::size_t at = out.find("alloc_probe: allocations=");
   ASSERT_NE(at, std::string::npos) << out;
   unsigned long long all = 0, project = 0, cyclone = 0;
@@ -417,9 +418,7 @@ TEST(LoopbackHeap, NoAllocationOnTheControlThreadAfterWarmup) {
   std::printf("control-thread allocations over 10 500 cycles: project %llu, Cyclone %llu\n",
               project, cyclone);
   EXPECT_EQ(project, 0u) << out;
-  // Seen: 0 unloaded, 1 to 11 with the other core busy. More than 1 % of the cycles would
-  // mean Cyclone allocates in its steady state: a regression worth knowing about.
-  EXPECT_LE(cyclone, 105u);
+  EXPECT_EQ(cyclone, 0u) << out;
 }
 
 #endif

@@ -3,7 +3,28 @@
 // writer (publication handle), source timestamp and reception time. Health snapshots go to
 // the telemetry thread (HealthPublisher), so the control thread never waits on, or
 // allocates in, the serializer.
+//
+// No heap on the control thread, middleware included (docs/allocations.md): Cyclone 0.10.2
+// recycles what a write needs (a serdata, a writer-history node, an xmsg) and what a take
+// frees (the sample's serdata) through free lists of per-thread magazines, and a thread whose
+// magazine runs dry while the shared list is empty mallocs. Which thread empties a magazine
+// and which refills it depends on Cyclone's threads (the receive thread frees the
+// writer-history nodes the peer's ACKNACK releases; a contended lock moves a thread to
+// another magazine), so the control thread keeps out of those lists altogether:
+//  - torques are written by the output thread (created at init, at the control thread's
+//    scheduling policy and priority from the first torque on): the control thread queues a
+//    copy (fixed FIFO, mutex, condition variable: no allocation) and goes on;
+//  - samples and commands are taken by reference (DdsIo::Refs): the control thread
+//    deserializes them into its fixed buffers and hands the serdatas to the output thread,
+//    which releases them (and so recycles them for its own writes);
+//  - a writer-pin verdict still pending (secure profile, first contact) is resolved on the
+//    output thread too (the lookup allocates).
 #pragma once
+
+#include <pthread.h>
+
+#include <atomic>
+#include <cstdint>
 
 #include "acs/task/bus.hpp"
 #include "acs/task/dds_io.hpp"
@@ -11,12 +32,73 @@
 
 namespace acs::task {
 
+// The thread that writes torques and releases taken serdatas for the control thread.
+class OutputThread {
+ public:
+  static constexpr std::uint32_t kTorqueQueue = 64;    // torques not yet written
+  static constexpr std::uint32_t kReleaseQueue = 256;  // serdatas not yet released
+
+  OutputThread() = default;
+  OutputThread(const OutputThread&) = delete;
+  OutputThread& operator=(const OutputThread&) = delete;
+  ~OutputThread() { stop(); }
+
+  // Starts the thread (init time). false if it could not be created.
+  bool start(DdsIo& io) noexcept;
+  // Stops and joins it after it has written and released everything queued.
+  void stop() noexcept;
+
+  // Control thread. Queues a torque; false if the queue is full (the torque is lost) or if
+  // a write queued earlier failed on the output thread (each failure is reported once, by
+  // the next call; this torque is queued all the same).
+  bool submit(const acs_msg_TorqueCommand& cmd) noexcept;
+  // Control thread. Hands the serdatas of a take by reference over (refs is emptied); if
+  // the release queue is full they are released here (counted: fallback_releases()).
+  void release(DdsIo::Refs& refs) noexcept;
+  // Control thread. Wakes the thread to resolve a pending writer-pin verdict.
+  void kick() noexcept;
+
+  std::uint64_t written() const noexcept { return written_.load(); }
+  std::uint64_t failed() const noexcept { return failed_.load(); }
+  std::uint64_t fallback_releases() const noexcept { return fallback_releases_.load(); }
+
+ private:
+  static void* thread_main(void* self) noexcept;
+  void run() noexcept;
+  void follow_caller_priority() noexcept;
+
+  DdsIo* io_ = nullptr;
+  pthread_t thread_{};
+  bool running_ = false;
+  bool priority_set_ = false;  // control thread only
+  pthread_mutex_t mutex_ = PTHREAD_MUTEX_INITIALIZER;
+  pthread_cond_t cond_ = PTHREAD_COND_INITIALIZER;
+  // Under mutex_.
+  acs_msg_TorqueCommand torques_[kTorqueQueue] = {};
+  std::uint32_t torque_head_ = 0;
+  std::uint32_t torque_count_ = 0;
+  ddsi_serdata* releases_[kReleaseQueue] = {};
+  std::uint32_t release_count_ = 0;
+  bool kicked_ = false;
+  bool stop_requested_ = false;
+  // Counters.
+  std::atomic<std::uint64_t> written_{0};
+  std::atomic<std::uint64_t> failed_{0};
+  std::atomic<std::uint64_t> fallback_releases_{0};
+  std::uint64_t failures_reported_ = 0;  // control thread only
+};
+
 class DdsBus final : public Bus {
  public:
-  // io must be open in the controller role. Starts the telemetry thread (init time).
+  // io must be open in the controller role. Starts the output and telemetry threads (init
+  // time).
   bool start(DdsIo& io) noexcept;
-  // Stops the telemetry thread after it has written what is pending.
-  void stop() noexcept { health_pub_.stop(); }
+  // Stops the output thread after it has written what is queued, then the telemetry thread
+  // after it has written what is pending.
+  void stop() noexcept {
+    output_.stop();
+    health_pub_.stop();
+  }
 
   int take_samples(ReceivedSample* out, std::uint32_t max) noexcept override;
   int take_commands(ReceivedCommand* out, std::uint32_t max) noexcept override;
@@ -29,12 +111,16 @@ class DdsBus final : public Bus {
   std::uint64_t refused_by_pin() noexcept override;
   std::uint32_t torque_readers_matched() noexcept override;
 
+  const OutputThread& output() const noexcept { return output_; }
+
  private:
   DdsIo* io_ = nullptr;
+  OutputThread output_{};
   HealthPublisher health_pub_{};
   acs_msg_SensorSample samples_[Bus::kMaxTake] = {};
   acs_msg_ModeCommand commands_[Bus::kMaxTake] = {};
   DdsIo::TakeInfo info_[Bus::kMaxTake] = {};
+  DdsIo::Refs refs_{};
 };
 
 }  // namespace acs::task

@@ -9,6 +9,14 @@
 // control loop allocates nothing of its own. QoS is explicit on both sides and identical,
 // so every offer matches its request (deadline offered <= requested, never 0).
 //
+// Takes by reference (a Refs given to take_samples / take_mode_commands: the controller's
+// DdsBus): the samples are taken with dds_takecdr and deserialized into the caller's storage,
+// and their serdatas are left in the Refs for the caller to release (release(), on any
+// thread). Such a take frees nothing on the calling thread: each serdata goes back to
+// Cyclone's free list on the thread that releases it, so the control thread need never touch
+// Cyclone's free lists (docs/allocations.md). It also leaves a pending writer-pin verdict to
+// resolve_pins() (pins_pending() says when), which may allocate.
+//
 // Secure profile (a SecurityProfile given to open(); README "DDS Security"): the participant
 // gets the dds.sec.* QoS properties of its identity, and open() checks that Cyclone really
 // runs with it (the participant's GUID prefix must be the one derived from its certificate).
@@ -20,8 +28,9 @@
 // samples out of a KEEP_LAST history. Every refused sample is counted (refused_samples()),
 // every refused writer counted (refused_writers()) and reported once on stderr. Writers are
 // classified when they match (a listener on a Cyclone thread); one that could not be looked
-// up then is classified by the next take on the taking thread, or resolve_pins() (Cyclone's
-// lookup allocates: once per writer, at first contact). Until then its samples are refused.
+// up then is classified by the next take on the taking thread (a take by value), or by
+// resolve_pins() (Cyclone's lookup allocates: once per writer, at first contact; the
+// controller's DdsBus calls it on its output thread). Until then its samples are refused.
 #pragma once
 
 #include <atomic>
@@ -32,6 +41,8 @@
 #include "dds/dds.h"
 #include "acs/task/config.hpp"
 #include "acs/task/security.hpp"
+
+struct ddsi_serdata;
 
 namespace acs::task {
 
@@ -71,11 +82,23 @@ class DdsIo {
   enum class WriterKind : std::uint8_t { kSample, kTorque, kMode, kHealth };
   static constexpr std::size_t kMaxMatched = 32;
 
+  // The serdatas of one take by reference: every sample taken (valid or not), to be released
+  // (unreferenced) once, by release(), on whichever thread the caller chooses.
+  struct Refs {
+    ddsi_serdata* d[kMaxTake] = {};
+    std::uint32_t n = 0;
+  };
+  // Drops the references of r (the last one frees each serdata into Cyclone's free list of
+  // the calling thread) and empties it.
+  static void release(Refs& r) noexcept;
+
   // Controller side. Each returns the number of valid samples written to out (oldest
   // first), or -1 on a DDS error; info (optional, max entries) gets each one's TakeInfo.
-  int take_samples(acs_msg_SensorSample* out, std::uint32_t max, TakeInfo* info = nullptr) noexcept;
-  int take_mode_commands(acs_msg_ModeCommand* out, std::uint32_t max,
-                         TakeInfo* info = nullptr) noexcept;
+  // refs (optional): take by reference (see above); refs->n is 0 after an error.
+  int take_samples(acs_msg_SensorSample* out, std::uint32_t max, TakeInfo* info = nullptr,
+                   Refs* refs = nullptr) noexcept;
+  int take_mode_commands(acs_msg_ModeCommand* out, std::uint32_t max, TakeInfo* info = nullptr,
+                         Refs* refs = nullptr) noexcept;
   bool write_torque(const acs_msg_TorqueCommand& cmd) noexcept;
   bool write_health(const acs_msg_ControllerHealth& h) noexcept;
 
@@ -130,12 +153,15 @@ class DdsIo {
   bool sample_pinned() const noexcept { return pins_[kSamplePin].enabled; }
   // Classifies matched writers of the pinned inputs not classified yet (first contact only).
   void resolve_pins() noexcept;
+  // Whether a pinned input has a writer waiting for its verdict (for takes by reference,
+  // which leave that to resolve_pins()).
+  bool pins_pending() const noexcept;
 
  private:
   enum Verdict : std::uint8_t { kUnknown = 0, kAllowed = 1, kRefused = 2 };
 
   template <typename T>
-  int take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info) noexcept;
+  int take(dds_entity_t reader, T* out, std::uint32_t max, TakeInfo* info, Refs* refs) noexcept;
   static void on_liveliness(dds_entity_t reader, const dds_liveliness_changed_status_t status,
                             void* arg);
   static void on_pinned_matched(dds_entity_t reader, const dds_subscription_matched_status_t status,
