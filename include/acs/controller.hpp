@@ -49,8 +49,9 @@ const char* to_string(GuidanceKind g) noexcept;
 //   kPreposition  as kHold, but when a pass is predicted (PassPredictor) within the horizon,
 //                 the inertial direction the station will have at its AOS; preposition_lead_s
 //                 before the AOS a Theorem 2 manoeuvre of the station's direction to e_B with
-//                 q̇_B = 0 at t1 = AOS, so that the tracking starts on target and at the line
-//                 of sight's rate (no torque step but the plan's own end acceleration).
+//                 q̇_B = 0 at t1 = AOS − aos_margin_s, so that the tracking starts on target
+//                 and at the line of sight's rate before the AOS (no torque step but the
+//                 plan's own end acceleration).
 enum class PassPolicy : std::uint8_t { kTrack = 0, kHold = 1, kPreposition = 2 };
 const char* to_string(PassPolicy p) noexcept;
 
@@ -79,6 +80,8 @@ struct GuidanceParams {
   Vec3 hold_q_I = Vec3::Zero();         // kHold, kPreposition: held before the first pass
                                         // (unit), or zero: the first line of sight
   double preposition_lead_s = 300.0;    // the slew onto a pass starts this long before its AOS
+  double aos_margin_s = 30.0;           // and ends this long before it (then the station is
+                                        // tracked): a grazing pass's AOS is uncertain
   double aos_grace_s = 60.0;            // after a slew, the station is tracked this long past
                                         // the predicted AOS while it is not yet seen
   PassPredictorParams prediction{};     // kPreposition
@@ -111,6 +114,9 @@ struct ControllerParams {
   // A time-tagged attitude or navigation fix older than this at its sample time is rejected
   // (s; ControllerInputs::attitude_t_ns, nav_t_ns).
   double max_measurement_age_s = 2.0;
+  // A step without a valid attitude is bridged for up to this long (s) after the last one by
+  // propagating it with the gyro rates (Λ ∘ exp(½ ω Δt) each step); 0 = off.
+  double attitude_hold_s = 0.0;
   double antipodal_cone_rad = 0.0872664625997165;  // 5°: escape target used within this cone
   std::uint32_t invalid_steps_to_safe = 5;
   std::uint32_t valid_steps_to_recover = 5;
@@ -204,6 +210,7 @@ struct ControllerCounters {
   std::uint64_t commands_rejected = 0;
   std::uint64_t antipodal_escapes = 0;  // steps that used the escape target
   std::uint64_t nav_extrapolated = 0;   // steps that used an extrapolated navigation fix
+  std::uint64_t attitude_propagated = 0;  // steps that used the gyro-propagated attitude
   std::uint64_t torque_holds = 0;       // unusable steps that repeated the last torque
   std::uint64_t stream_resumes = 0;     // manoeuvres decided again after resume_stream()
   std::uint64_t pass_searches = 0;      // pass predictions completed
@@ -260,6 +267,7 @@ class Controller {
     bool q_B_ok = false;
     bool nav_ok = false;
     bool nav_extrapolated = false;
+    bool attitude_propagated = false;
     Vec3 r_G_m = Vec3::Zero();
     Vec3 v_G_m_s = Vec3::Zero();
     Status first_error = Status::kOk;
@@ -298,6 +306,10 @@ class Controller {
   double nav_t_s_ = 0.0;
   Vec3 nav_r_G_m_ = Vec3::Zero();
   Vec3 nav_v_G_m_s_ = Vec3::Zero();
+  bool have_att_ = false;               // the attitude estimate, for attitude_hold_s
+  double att_meas_t_s_ = 0.0;           // the last valid attitude's time
+  double att_t_s_ = 0.0;                // the estimate's time
+  Quat att_lambda_IB_ = Quat::Identity();
   bool have_hold_torque_ = false;       // last pointing torque, for the zero-order hold
   Vec3 hold_torque_B_Nm_ = Vec3::Zero();
   Vec3 escape_goal_B_ = Vec3::Zero();

@@ -195,6 +195,11 @@ ValidationResult validate(const ControllerParams& p) noexcept {
           g.preposition_lead_s <= p.planner.max_duration_s)) {
       return bad(Status::kBadLimit, "guidance.preposition_lead_s");
     }
+    // The slew must fit between the lead and the margin.
+    if (!(g.aos_margin_s >= 0.0 &&
+          g.aos_margin_s <= g.preposition_lead_s - p.planner.min_duration_s)) {
+      return bad(Status::kBadLimit, "guidance.aos_margin_s");
+    }
     if (!(pr.horizon_s >= 600.0 && pr.horizon_s <= 86400.0)) {
       return bad(Status::kBadLimit, "guidance.prediction.horizon_s");
     }
@@ -239,6 +244,9 @@ ValidationResult validate(const ControllerParams& p) noexcept {
   }
   if (!(p.max_measurement_age_s > 0.0 && p.max_measurement_age_s <= 60.0)) {
     return bad(Status::kBadLimit, "max_measurement_age_s");
+  }
+  if (!(non_negative(p.attitude_hold_s) && p.attitude_hold_s <= 10.0)) {
+    return bad(Status::kBadLimit, "attitude_hold_s");
   }
   if (!(non_negative(p.antipodal_cone_rad) && p.antipodal_cone_rad <= 0.25 * kPi)) {
     return bad(Status::kBadLimit, "antipodal_cone_rad");
@@ -286,6 +294,7 @@ void Controller::reset_state() noexcept {
   last_t_ns_ = 0;
   escape_latched_ = false;
   have_nav_ = false;
+  have_att_ = false;
   have_hold_torque_ = false;
   reorient_pending_ = false;
   resume_pending_ = false;
@@ -319,6 +328,7 @@ void Controller::resume_stream() noexcept {
   have_last_time_ = false;
   last_t_ns_ = 0;
   have_nav_ = false;
+  have_att_ = false;
   have_hold_torque_ = false;
   escape_latched_ = false;
   valid_streak_ = 0;  // the new stream proves itself before a latched SAFE is left
@@ -407,7 +417,25 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
     s.attitude_ok = st == Status::kOk;
     if (!s.attitude_ok) {
       note(st);
+    } else {
+      have_att_ = true;
+      att_meas_t_s_ = s.t_s - age_s;
+      att_t_s_ = s.t_s;
+      att_lambda_IB_ = s.lambda_IB;
     }
+  } else if (have_att_ && s.omega_ok && s.t_s > att_t_s_ &&
+             s.t_s - att_meas_t_s_ <= p_.attitude_hold_s) {
+    // No attitude this step (the star tracker said so): the estimate carried forward with the
+    // gyro rate over the step, Λ(t) = Λ(t − Δt) ∘ exp(½ ω Δt).
+    const double dt = s.t_s - att_t_s_;
+    const double half = 0.5 * s.omega_BI_B.norm() * dt;
+    const Vec3 v = half > 1e-12 ? Vec3(std::sin(half) / half * 0.5 * dt * s.omega_BI_B)
+                                : Vec3(0.5 * dt * s.omega_BI_B);
+    att_lambda_IB_ = compose(att_lambda_IB_, Quat(std::cos(half), v.x(), v.y(), v.z())).normalized();
+    att_t_s_ = s.t_s;
+    s.lambda_IB = att_lambda_IB_;
+    s.attitude_ok = true;
+    s.attitude_propagated = true;
   }
   if (in.q_B_valid) {
     s.q_B_meas = in.q_B_meas;
@@ -678,6 +706,9 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
       if (s.nav_extrapolated) {
         ++counters_.nav_extrapolated;
       }
+      if (s.attitude_propagated) {
+        ++counters_.attitude_propagated;
+      }
       if (active_ == Mode::kReorient && reorient_pending_) {
         st = start_plan(s.t_s, vs);
       }
@@ -811,10 +842,14 @@ Status Controller::pass_guidance(const Sanitized& s, bool visible, VectorState& 
           slew_for_aos_ = true;
           slew_aos_s_ = pr.aos_s;
           next = PassPhase::kTrack;
-          if (to_go >= p_.planner.min_duration_s) {
+          // The slew ends aos_margin_s before the AOS: a low pass's elevation crosses the
+          // mask at a shallow angle, so its AOS time is the least certain part of the
+          // prediction; from t1 the station is tracked.
+          const double t1 = pr.aos_s - g.aos_margin_s;
+          if (t1 - t >= p_.planner.min_duration_s) {
             BoundaryConditions bc;
             bc.t0_s = t;
-            bc.t1_s = pr.aos_s;
+            bc.t1_s = t1;
             bc.q_B_t0 = vs.q_B;
             bc.q_B_dot_t0 = vs.q_B_dot;
             bc.q_B_t1 = p_.e_B;

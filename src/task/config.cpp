@@ -234,6 +234,11 @@ constexpr TaskRow kRows[] = {
      .doc = "preposition: the slew onto a pass (Theorem 2, t1 = AOS) starts this long before the "
             "predicted AOS; at least planner.min_duration_s",
      .field = "guidance.preposition_lead_s"},
+    {.section = "guidance", .key = "aos_margin_s", ACS_REAL(controller.guidance.aos_margin_s),
+     .min = 0.0, .max = 3600.0, .unit = "s", .need = Need::kOptional,
+     .doc = "preposition: the slew onto a pass ends this long before the predicted AOS (then "
+            "the station is tracked); at most preposition_lead_s - planner.min_duration_s",
+     .field = "guidance.aos_margin_s"},
     {.section = "guidance", .key = "aos_grace_s", ACS_REAL(controller.guidance.aos_grace_s),
      .min = 0.0, .max = 600.0, .unit = "s", .need = Need::kOptional,
      .doc = "after a slew, the station is tracked this long past the predicted AOS while not yet "
@@ -297,6 +302,11 @@ constexpr TaskRow kRows[] = {
      .unit = "s", .need = Need::kOptional,
      .doc = "a time-tagged attitude or navigation fix older than this at its sample is rejected",
      .field = "max_measurement_age_s"},
+    {.section = "validation", .key = "attitude_hold_s", ACS_REAL(controller.attitude_hold_s),
+     .min = 0.0, .max = 10.0, .unit = "s", .need = Need::kOptional,
+     .doc = "a missing attitude is bridged this long after the last one by propagating it with "
+            "the gyro rates, 0 = off",
+     .field = "attitude_hold_s"},
     {.section = "validation", .key = "antipodal_cone_deg", ACS_DEG(controller.antipodal_cone_rad),
      .min = 0.0, .max = 45.0, .unit = "deg", .need = Need::kOptional,
      .doc = "Theorem 1 escape target used within this cone of -e_B", .field = "antipodal_cone_rad"},

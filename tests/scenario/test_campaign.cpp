@@ -143,15 +143,13 @@ TEST(Campaign, BadRangesAreRefused) {
 // over its first pass, success = worst psi <= psi_threshold_deg while the station is visible.
 
 // The base scenario of the pass campaigns, and what it achieves with the default ranges and
-// the scenario's seed as the campaign seed (measured: docs/campaigns.md). realistic.toml
-// points at the station all the time (the paper's "track" behaviour) with a 0.01 N m
-// actuator; the aim, 100 %, is for the pass configuration (config/scenarios/pass-campaign.toml
-// once it exists: switch both constants together).
-const std::string kPassScenario = "realistic.toml";
-// Measured (docs/campaigns.md): 102 / 300 = 34.00 % (default run), 3217 / 10 000 = 32.17 %
-// (label long). The failures: 4.7k tracking errors of 0.1..0.66 deg that grow with the pass's
-// elevation, 1.5k torque-limited high passes, 0.6k off target at AOS by 0.1..0.2 deg.
-const double kPassSuccessFloor = kPassCases <= 300 ? 0.34 : 0.3217;
+// the scenario's seed as the campaign seed (measured: docs/campaigns.md): pass-medium.toml,
+// the pass configuration (acs-pass.toml: policy "preposition", time-tagged sensors). The aim
+// is 100 %.
+const std::string kPassScenario = "pass-medium.toml";
+// Measured (docs/campaigns.md): 300 / 300 (default run), 10 000 / 10 000 (label long; worst
+// psi per pass 0.0971 deg, a near-overhead pass).
+const double kPassSuccessFloor = 1.0;
 
 std::vector<std::string> split_words(const std::string& s) {
   std::vector<std::string> w;
@@ -338,8 +336,8 @@ TEST(Campaign, PassesOverGroundStations) {
   const fs::path d = temp_dir("passes");
   const Campaign c = campaign(kPassScenario, d, kPassCases, {"--campaign-kind", "passes"});
   ASSERT_NO_FATAL_FAILURE(expect_consistent_passes(c, d, kPassCases, 1500.0, 60.0));
-  // Stated bound (docs/campaigns.md, measured with these seeds): the aim of 100 % is not met
-  // by this base scenario; the failures are classified and listed in the report.
+  // The aim, 100 %, met with these seeds (docs/campaigns.md); a failure would be classified
+  // and listed in the report.
   EXPECT_GE(c.report.at("success_rate").get<double>(), kPassSuccessFloor) << c.log;
   EXPECT_TRUE(fs::exists(d / "mc" / "pass_psi_hist.png")) << slurp(d / "mc" / "gnuplot.log");
   ASSERT_NO_FATAL_FAILURE(expect_pass_rerun_matches(c.report.at("worst").at(0), d));
@@ -441,7 +439,7 @@ TEST(Campaign, PassKindBadOptionsAreRefused) {
 // error with the reason (exit 1), not run on a case without a pass.
 TEST(Campaign, PassKindWithoutAnyPassIsAnErrorPerCase) {
   const fs::path d = temp_dir("passes_none");
-  // realistic.toml's station is at 45 deg N; below 10 deg inclination and 800 km it never rises
+  // pass-medium.toml's station is at 45 deg N; below 10 deg inclination and 800 km it never rises
   // above 5 deg.
   const Campaign c = campaign(kPassScenario, d, 2,
                               {"--campaign-kind", "passes", "--campaign-fixed-target",

@@ -62,7 +62,8 @@ Flown fly(const acs::sim::ScenarioSpec& spec) {
     if (out.pass_phase == PassPhase::kSlew && prev_phase != PassPhase::kSlew) {
       f.slew_start_s = r.t_s;
       f.step_at_slew_start_Nm = dm;
-      f.predicted_aos_s = r.t_s + out.time_to_go_s;
+      // The plan ends aos_margin_s before the AOS it was planned for.
+      f.predicted_aos_s = r.t_s + out.time_to_go_s + spec.task.controller.guidance.aos_margin_s;
     }
     if (prev_phase == PassPhase::kSlew && out.pass_phase != PassPhase::kSlew) {
       f.slew_end_s = r.t_s;
@@ -112,18 +113,17 @@ TEST_P(PassScenario, FliesFromAosToLosWithinTheRequirement) {
   EXPECT_EQ(f.counters.pass_late_acquisitions, 0u);
   EXPECT_NEAR(f.slew_start_s, f.predicted_aos_s - spec.task.controller.guidance.preposition_lead_s,
               0.1 + 1e-9);
-  // The slew ends at the predicted AOS, or earlier when the station is seen first (the
-  // truth's AOS is the first visible step).
-  EXPECT_LE(f.slew_end_s, f.predicted_aos_s + 0.1 + 1e-9);
-  EXPECT_GE(f.slew_end_s, f.predicted_aos_s - 1.0);
+  // The slew ends aos_margin_s before the predicted AOS; the station is tracked from then.
+  const double margin = spec.task.controller.guidance.aos_margin_s;
+  EXPECT_NEAR(f.slew_end_s, f.predicted_aos_s - margin, 0.1 + 1e-9);
   EXPECT_NEAR(f.predicted_aos_s, p.aos_s, 0.5);
   // No kick: the torque steps across the two switches are the plan's own start and end
-  // acceleration (a cubic's τ is linear, not zero, at its ends): measured 0.9–2.5 mN m into
-  // the slew and 1.6–4.8 mN m out of it, against 0.7–1.0 mN m of step-to-step change from
-  // the sensor noise before it, and a limit of 50 mN m (docs/passes.md). Without the slew
-  // (policy "hold") the command saturates at the AOS.
-  EXPECT_LT(f.step_at_slew_start_Nm, 0.12 * f.limit_Nm);
-  EXPECT_LT(f.step_at_slew_end_Nm, 0.12 * f.limit_Nm);
+  // acceleration (a cubic's τ is linear, not zero, at its ends), a few mN m against the
+  // step-to-step change from the sensor noise before it (about 1 mN m) and a limit of
+  // 100 mN m (docs/passes.md). Without the slew (policy "hold") the command saturates at AOS.
+  // Measured 1.1–3.5 mN m into the slew and 1.9–5.7 mN m out of it (noise before: 0.7–1.0).
+  EXPECT_LT(f.step_at_slew_start_Nm, 0.1 * f.limit_Nm);
+  EXPECT_LT(f.step_at_slew_end_Nm, 0.1 * f.limit_Nm);
   std::printf("%s: max el %.1f deg, AOS %.1f s (predicted %.2f s), LOS %.1f s, psi at AOS "
               "%.2e deg, worst psi %.2e deg at AOS + %.1f s, max |M_i| %.4f of %.3f N m; "
               "|dM| slew start %.2e, slew end %.2e, noise before %.2e N m\n",

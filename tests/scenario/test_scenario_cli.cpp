@@ -199,6 +199,32 @@ TEST(AcsSimCli, PassesAreFoundAndMatchTheTelemetry) {
   EXPECT_NEAR(static_cast<double>(rows_visible) * 0.1, v["visible_s"].get<double>(), 1e-6);
 }
 
+// A real pass through the command line: the per-pass figures in summary.json and pass.png
+// (Ψ and the elevation with the AOS/LOS marks).
+TEST(AcsSimCli, APassScenarioReportsItsPassAndPlotsIt) {
+  const fs::path d = temp_dir();
+  const Outcome r = run({"--scenario", kScenarios + "/pass-overhead.toml", "--out", "pass"}, d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json s = summary(d / "pass");
+  const json& passes = s["visibility"]["passes"];
+  ASSERT_EQ(passes.size(), 1u) << passes.dump();
+  const json& p = passes[0];
+  ASSERT_FALSE(p["aos_s"].is_null());
+  ASSERT_FALSE(p["los_s"].is_null());
+  EXPECT_GT(p["max_elevation_deg"].get<double>(), 80.0);
+  EXPECT_LE(p["psi_aos_deg"].get<double>(), 0.1);
+  EXPECT_LE(p["worst_psi_deg"].get<double>(), 0.1);
+  EXPECT_GT(p["max_torque_Nm"].get<double>(), 0.0);
+  EXPECT_LT(p["max_torque_Nm"].get<double>(), 0.1);
+  EXPECT_EQ(p["saturated_steps"].get<std::uint64_t>(), 0u);
+  EXPECT_NE(r.out.find("pass.png"), std::string::npos) << r.out;
+  EXPECT_GT(fs::file_size(d / "pass" / "pass.png"), 10000u);
+  const std::string gp = slurp(d / "pass" / "plots.gp");
+  EXPECT_NE(gp.find("set label 'AOS' at " + std::to_string(p["aos_s"].get<double>()).substr(0, 4)),
+            std::string::npos);
+  EXPECT_NE(gp.find("'LOS'"), std::string::npos);
+}
+
 TEST(AcsSimCli, Example2ReachesTheTerminalDirection) {
   const fs::path d = temp_dir();
   const Outcome r = run({"--scenario", kScenarios + "/example2.toml", "--out", "ex2"}, d);

@@ -372,8 +372,8 @@ TEST(PassPolicy, PrepositionHoldsTheAosDirectionSlewsOntoThePassAndTracksIt) {
   // A prediction within the first search's 75 cycles, then pre-positioning until the slew.
   EXPECT_GT(preposition_rows, 10000);
   EXPECT_NEAR(slew_start, pass.aos - p.guidance.preposition_lead_s, 0.1 + 0.05);
-  // The slew ends at the predicted AOS: tracking from then on.
-  EXPECT_NEAR(first_track, pass.aos, 0.1 + 0.05);
+  // The slew ends aos_margin_s before the predicted AOS: tracking from then on.
+  EXPECT_NEAR(first_track, pass.aos - p.guidance.aos_margin_s, 0.1 + 0.05);
   EXPECT_EQ(run.counters.pass_slews, 1u);
   EXPECT_EQ(run.counters.pass_late_acquisitions, 0u);
   EXPECT_GT(run.counters.pass_searches, 100u);
@@ -392,12 +392,12 @@ TEST(PassPolicy, SafeDuringTheSlewPlansItAgainFromTheStateAfterRecovery) {
   EXPECT_EQ(run.counters.pass_slews, 2u);  // the first, and the one planned after SAFE
   double first_track = -1.0;
   for (const PolicyRun::Row& r : run.rows) {
-    if (r.t > pass.aos - 139.0 && r.t < pass.aos - 0.2) {
+    if (r.t > pass.aos - 139.0 && r.t < pass.aos - p.guidance.aos_margin_s - 0.2) {
       EXPECT_EQ(r.phase, PassPhase::kSlew) << "t = " << r.t;
     }
     if (r.phase == PassPhase::kTrack && first_track < 0.0) first_track = r.t;
   }
-  EXPECT_NEAR(first_track, pass.aos, 0.15);
+  EXPECT_NEAR(first_track, pass.aos - p.guidance.aos_margin_s, 0.15);
 }
 
 TEST(PassPolicy, HoldKeepsTheConfiguredDirectionThenTheLastLineOfSight) {
@@ -449,6 +449,7 @@ TEST(PassPolicy, BadParametersAreNamed) {
       {"guidance.hold_q_I", [](ControllerParams& p) { p.guidance.hold_q_I = Vec3(1, 1, 0); }},
       {"guidance.preposition_lead_s", [](ControllerParams& p) { p.guidance.preposition_lead_s = 0.5; }},
       {"guidance.aos_grace_s", [](ControllerParams& p) { p.guidance.aos_grace_s = -1.0; }},
+      {"guidance.aos_margin_s", [](ControllerParams& p) { p.guidance.aos_margin_s = 300.0; }},
       {"guidance.prediction.step_s", [](ControllerParams& p) { p.guidance.prediction.step_s = 0.0; }},
       {"guidance.prediction.steps_per_cycle",
        [](ControllerParams& p) { p.guidance.prediction.steps_per_cycle = 0; }},
@@ -532,6 +533,53 @@ TEST(TimeTags, AnOldAttitudeAndFixAreBroughtToTheSampleTime) {
   // 0.2–1.1 s of motion off (~1e-2 rad).
   EXPECT_LT(worst, 1e-8);
   std::printf("worst angle between tagged-old and current inputs: %.3g rad\n", worst);
+}
+
+TEST(TimeTags, AMissingAttitudeIsCarriedByTheGyroForAttitudeHold) {
+  ControllerParams p = pass_params(PassPolicy::kTrack);
+  p.attitude_hold_s = 1.0;
+  Controller c;
+  ASSERT_EQ(c.configure(p).status, Status::kOk);
+  TruePass pass;
+  const CircularOrbit o = pass_orbit(pass);
+  const Vec3 w(0.004, -0.011, 0.007);  // constant in B: Λ(t) = Λ0 ∘ exp(ω t / 2)
+  const Quat lam0 = Quat(0.3, -0.5, 0.6, 0.2).normalized();
+  const auto attitude = [&](double t) {
+    const double a = 0.5 * w.norm() * t;
+    const Vec3 v = std::sin(a) * w.normalized();
+    return compose(lam0, Quat(std::cos(a), v.x(), v.y(), v.z()));
+  };
+  Controller truth_c;  // the same controller given the true attitude every step
+  ASSERT_EQ(truth_c.configure(p).status, Status::kOk);
+  double worst = 0.0;
+  int rejected = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = pass.aos + 0.1 * k;
+    ControllerInputs in;
+    in.t_ns = std::llround(t * 1e9);
+    in.omega_valid = in.nav_valid = true;
+    in.omega_BI_B = w;
+    o.earth_fixed(t, p.guidance.earth, in.r_G_m, in.v_G_m_s);
+    in.lambda_IB = attitude(t);
+    ControllerInputs truth = in;
+    truth.attitude_valid = true;
+    in.attitude_valid = k < 5;  // then none: bridged for 1 s (steps 5..14), refused after
+    ControllerOutputs a, b;
+    truth_c.step(truth, a);
+    const Status st = c.step(in, b);
+    if (k <= 14) {
+      ASSERT_EQ(st, Status::kOk) << k;
+      worst = std::max(worst, angle(a.q_B, b.q_B));
+    } else {
+      // Rejected (input missing), and after invalid_steps_to_safe of them SAFE.
+      EXPECT_TRUE(st == Status::kInputMissing || st == Status::kSafeMode) << k;
+      EXPECT_FALSE(b.pointing_valid);
+      ++rejected;
+    }
+  }
+  EXPECT_EQ(c.counters().attitude_propagated, 10u);
+  EXPECT_EQ(rejected, 25);
+  EXPECT_LT(worst, 1e-9);  // exact for a constant rate (rounding only)
 }
 
 TEST(TimeTags, AMeasurementFromTheFutureOrTooOldIsRejected) {
