@@ -1429,6 +1429,27 @@ void print_pass_table(const ScenarioSpec& base, const CampaignOptions& opt, cons
               opt.plots && !t.worst_psi.empty() ? ", pass_psi_hist.png" : "");
 }
 
+bool create_out_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "acs_sim: %s: cannot create the output directory: %s\n", dir.c_str(),
+                 ec.message().c_str());
+    return false;
+  }
+  return true;
+}
+
+// 0 if every counted case succeeded and none failed to run, else 1; says when --max-wall-s
+// stopped the campaign.
+int exit_code(const ScenarioSpec& base, const CampaignOptions& opt, double wall_s, bool all_ok) {
+  if (wall_s > opt.max_wall_s) {
+    std::fprintf(stderr, "acs_sim: campaign %s stopped by --max-wall-s %g: cases not finished are "
+                         "errors\n", base.name.c_str(), opt.max_wall_s);
+  }
+  return all_ok ? 0 : 1;
+}
+
 int run_pass_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
   std::string why;
   if (!opt.pass.validate(&why) || !check_pass_base(base, opt.pass, &why)) {
@@ -1440,11 +1461,7 @@ int run_pass_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
   std::vector<CaseResult> results(opt.cases);
   t.wall_s = run_cases(base, opt, t.jobs, results);
   classify_passes(results, opt, base.sim.psi_threshold_deg, t);
-  std::error_code ec;
-  std::filesystem::create_directories(opt.out_dir, ec);
-  if (ec) {
-    std::fprintf(stderr, "acs_sim: %s: cannot create the output directory: %s\n",
-                 opt.out_dir.c_str(), ec.message().c_str());
+  if (!create_out_dir(opt.out_dir)) {
     return 1;
   }
   write_pass_table(opt.out_dir + "/campaign.csv", results);
@@ -1453,11 +1470,7 @@ int run_pass_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
     plot_pass_psi(base, opt, t);
   }
   print_pass_table(base, opt, t);
-  if (t.wall_s > opt.max_wall_s) {
-    std::fprintf(stderr, "acs_sim: campaign %s stopped by --max-wall-s %g: cases not finished are "
-                         "errors\n", base.name.c_str(), opt.max_wall_s);
-  }
-  return t.passed == t.counted && t.errors == 0 ? 0 : 1;
+  return exit_code(base, opt, t.wall_s, t.passed == t.counted && t.errors == 0);
 }
 
 }  // namespace
@@ -1484,11 +1497,7 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
   t.wall_s = run_cases(base, opt, t.jobs, results);
   classify(results, opt, base.sim.psi_threshold_deg, t);
 
-  std::error_code ec;
-  std::filesystem::create_directories(opt.out_dir, ec);
-  if (ec) {
-    std::fprintf(stderr, "acs_sim: %s: cannot create the output directory: %s\n",
-                 opt.out_dir.c_str(), ec.message().c_str());
+  if (!create_out_dir(opt.out_dir)) {
     return 1;
   }
   write_case_table(opt.out_dir + "/campaign.csv", results);
@@ -1497,11 +1506,7 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
     plot_settle_times(base, opt, t);
   }
   print_table(base, opt, t);
-  if (t.wall_s > opt.max_wall_s) {
-    std::fprintf(stderr, "acs_sim: campaign %s stopped by --max-wall-s %g: cases not finished are "
-                         "errors\n", base.name.c_str(), opt.max_wall_s);
-  }
-  return t.passed == t.counted && t.errors == 0 ? 0 : 1;
+  return exit_code(base, opt, t.wall_s, t.passed == t.counted && t.errors == 0);
 }
 
 }  // namespace acs::sim::app
