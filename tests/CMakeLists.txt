@@ -29,6 +29,7 @@ if(ACS_BUILD_SIM AND ACS_WITH_DDS)
   add_subdirectory(integration)
   add_subdirectory(security)
 endif()
+add_subdirectory(network)  # two namespaces over a veth (label network); guards in network/CMakeLists.txt
 if(ACS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
