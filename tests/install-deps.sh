@@ -17,6 +17,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools  # DDS (task and loopback)
   openssl libssl-dev            # DDS Security profile: test PKI (openssl CLI), checks (libcrypto)
   python3 python3-numpy         # tests/reference: the independent trajectory pins (numpy)
+  nftables iproute2             # tests/network: the two-namespace test bed (loss, partitions)
 )
 
 if [ $# -gt 0 ]; then
