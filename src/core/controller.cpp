@@ -28,6 +28,15 @@ bool is_pointing_mode(Mode m) noexcept { return m == Mode::kStabilize || m == Mo
 
 ValidationResult bad(Status s, const char* field) noexcept { return ValidationResult{s, field}; }
 
+// Λ̇_IB = ½ Λ_IB ∘ ω_B^BI for a constant body rate over dt: Λ(t + dt) = Λ(t) ∘ δΛ with
+// δΛ = cos(|ω|dt/2) + sin(|ω|dt/2) ω/|ω| (first order below 1e-12 rad), renormalized.
+Quat turned_by_rate(const Quat& lambda_IB, const Vec3& omega_BI_B, double dt_s) noexcept {
+  const double half = 0.5 * omega_BI_B.norm() * dt_s;
+  const Vec3 v = half > 1e-12 ? Vec3(std::sin(half) / half * 0.5 * dt_s * omega_BI_B)
+                              : Vec3(0.5 * dt_s * omega_BI_B);
+  return compose(lambda_IB, Quat(std::cos(half), v.x(), v.y(), v.z())).normalized();
+}
+
 }  // namespace
 
 const char* to_string(Mode m) noexcept {
@@ -402,14 +411,8 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
     }
     if (st == Status::kOk && age_s > 0.0) {
       if (s.omega_ok) {
-        // Λ̇_IB = ½ Λ_IB ∘ ω_B^BI: over the age at the measured rate, Λ(t) = Λ(t_m) ∘ δΛ with
-        // δΛ = cos(|ω|τ/2) + sin(|ω|τ/2) ω/|ω| (the rate's own age is the gyro's, not known).
-        const double half = 0.5 * s.omega_BI_B.norm() * age_s;
-        const Vec3 axis_sin = half > 1e-12 ? Vec3(std::sin(half) / half * 0.5 * age_s *
-                                                  s.omega_BI_B)
-                                           : Vec3(0.5 * age_s * s.omega_BI_B);
-        const Quat d(std::cos(half), axis_sin.x(), axis_sin.y(), axis_sin.z());
-        s.lambda_IB = compose(s.lambda_IB, d).normalized();
+        // Over the age at the measured rate (the rate's own age is the gyro's, not known).
+        s.lambda_IB = turned_by_rate(s.lambda_IB, s.omega_BI_B, age_s);
       } else {
         st = Status::kInputMissing;  // an old attitude without a rate cannot be brought forward
       }
@@ -427,11 +430,7 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
              s.t_s - att_meas_t_s_ <= p_.attitude_hold_s) {
     // No attitude this step (the star tracker said so): the estimate carried forward with the
     // gyro rate over the step, Λ(t) = Λ(t − Δt) ∘ exp(½ ω Δt).
-    const double dt = s.t_s - att_t_s_;
-    const double half = 0.5 * s.omega_BI_B.norm() * dt;
-    const Vec3 v = half > 1e-12 ? Vec3(std::sin(half) / half * 0.5 * dt * s.omega_BI_B)
-                                : Vec3(0.5 * dt * s.omega_BI_B);
-    att_lambda_IB_ = compose(att_lambda_IB_, Quat(std::cos(half), v.x(), v.y(), v.z())).normalized();
+    att_lambda_IB_ = turned_by_rate(att_lambda_IB_, s.omega_BI_B, s.t_s - att_t_s_);
     att_t_s_ = s.t_s;
     s.lambda_IB = att_lambda_IB_;
     s.attitude_ok = true;
