@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(acs VERSION 0.1.0 LANGUAGES C CXX
+project(acs VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Uniaxial-pointing attitude controller (vector-motion model) and its plant simulator")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -91,6 +91,9 @@ if(ACS_WITH_DDS)
   find_package(CycloneDDS 0.10 REQUIRED)
   add_subdirectory(idl)
 endif()
+# acs_version (acs::version): the version above and the build's git description, for the
+# programs' --version (cmake/AcsVersion.cmake, src/version). Before src/: the task links it.
+include(AcsVersion)
 add_subdirectory(src)
 if(ACS_BUILD_SIM)
   add_subdirectory(sim)
@@ -112,6 +115,9 @@ endif()
 # this configuration has defined (acs::core always; acs::idl, acs_task, acs_sim when built).
 if(ACS_INSTALL)
   include(AcsPackage)
+  # Debian packages acs-task, acs-sim, libacs-dev from the install components (cpack -G DEB;
+  # tests/package/run.sh).
+  include(AcsCPack)
 endif()
 if(ACS_BUILD_TESTS)
   include(AcsPackageTest)

@@ -1,4 +1,4 @@
-# Plant simulator (host tool). See sim/README section in the top README.
+# Plant simulator (host tool). See docs/simulator.md.
 find_package(Boost 1.74 REQUIRED)
 
 # Reference plant (truth model): rigid body + orbit, Boost.Odeint. Target acs::plant.

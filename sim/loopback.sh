@@ -4,7 +4,7 @@
 #     SCENARIO   default config/scenarios/example1.toml (the paper's Example 1)
 #     --realtime acs_task on its own fixed-rate clock, acs_sim paced by the wall clock
 #                (default: lockstep, the simulator owns time)
-#     --secure   the DDS Security profile (README "DDS Security"): the PKI folder
+#     --secure   the DDS Security profile (docs/security.md): the PKI folder
 #                ACS_SECURITY_DIR (a team's own), or else a test PKI made once in
 #                BUILD_DIR/security by config/security/make-pki.sh;
 #                config/security/cyclonedds-secure-loopback.xml; both programs with --security

@@ -33,3 +33,39 @@ add_subdirectory(network)  # two namespaces over a veth (label network); guards 
 if(ACS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Documentation links (tests/docs/check_links.py, Python 3 standard library): every relative
+# link in README.md, docs/*.md and sim/scenario/README.md names an existing file, and every
+# #anchor into a markdown file one of its headings (GitHub's slugs).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME docs_links
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+            --root ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME docs_links
+    COMMAND sh -c "echo 'no /usr/bin/python3: run tests/install-deps.sh (python3)' >&2; exit 1")
+endif()
+set_tests_properties(docs_links PROPERTIES LABELS docs TIMEOUT 60)
+
+# Licence and provenance (issue 14 item 4): every source file carries
+# "SPDX-License-Identifier: Apache-2.0" in its first 5 lines and LICENSE is Apache-2.0
+# (tests/license/check_spdx.sh, well under a second). A check of the sources: registered in
+# native builds only (a cross or sanitizer build has the same sources).
+if(NOT CMAKE_CROSSCOMPILING AND NOT ACS_SANITIZE AND NOT ACS_BUILD_FUZZ)
+  add_test(NAME license_spdx
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/license/check_spdx.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(license_spdx PROPERTIES LABELS "license" TIMEOUT 60)
+endif()
+
+# The Debian packages (issue 14 item 2): tests/package/run.sh on this build — cpack -G DEB,
+# installs acs-task, acs-sim and libacs-dev with apt-get (root or sudo), flies Example 1
+# between the installed programs, verifies the unit, purges. Labels "package-deb" and
+# "long": outside tests/run.sh's default set (-LE long) and outside `ctest -L '^package$'`;
+# run with ctest -L package-deb (CI runs tests/package/run.sh itself, .ci/run). It changes
+# the system's packages: RUN_SERIAL. Native GCC builds with the install rules, the task and
+# the simulator.
+if(ACS_INSTALL AND NOT CMAKE_CROSSCOMPILING AND NOT ACS_SANITIZE AND NOT ACS_BUILD_FUZZ
+   AND TARGET acs_task AND TARGET acs_sim)
+  add_test(NAME package_deb COMMAND ${PROJECT_SOURCE_DIR}/tests/package/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(package_deb PROPERTIES LABELS "package-deb;long" TIMEOUT 900 RUN_SERIAL TRUE)
+endif()

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the Debian 12 packages the project needs, only those missing (apt-get; sudo when
 # not root). Usage: tests/install-deps.sh [PACKAGE...]   (no argument: the project's set
 # below; with arguments: those packages instead, e.g. tests/fuzz/install-deps.sh's clang set;
 # the cross-compilation set: toolchains/setup.sh)
+# Before installing it prints the packages it is about to install. ACS_NO_INSTALL=1: install
+# nothing, only report: exit 0 when nothing is missing, else exit 1 with the missing packages.
 set -euo pipefail
 
 packages=(
@@ -18,6 +21,9 @@ packages=(
   openssl libssl-dev            # DDS Security profile: test PKI (openssl CLI), checks (libcrypto)
   python3 python3-numpy         # tests/reference: the independent trajectory pins (numpy)
   nftables iproute2             # tests/network: the two-namespace test bed (loss, partitions)
+  help2man dpkg-dev file        # packaging: man pages from --help, cpack -G DEB (dpkg-shlibdeps,
+                                #   dpkg-architecture; file: CPack finds the ELF files to strip)
+  systemd                       # packaging: systemd-analyze verify of the unit (no heavy deps)
 )
 
 if [ $# -gt 0 ]; then
@@ -30,6 +36,15 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+
+if [ "${ACS_NO_INSTALL:-0}" = 1 ]; then
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "install-deps: ACS_NO_INSTALL=1: nothing missing (${#packages[@]} packages checked)"
+    exit 0
+  fi
+  echo "install-deps: ACS_NO_INSTALL=1: missing ${#missing[@]} of ${#packages[@]}: ${missing[*]}"
+  exit 1
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
@@ -43,7 +58,9 @@ if [ "$(id -u)" -ne 0 ]; then
     exit 1
   fi
 fi
-echo "install-deps: installing ${missing[*]}"
+echo "install-deps: will install ${#missing[@]} package(s) with" \
+  "${sudo_cmd[*]:+${sudo_cmd[*]} }apt-get install --no-install-recommends (and what they depend on):" \
+  "${missing[*]}   (ACS_NO_INSTALL=1: report only)"
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -3,7 +3,9 @@
 #   aarch64-linux-gnu  cross g++, qemu-aarch64, arm64 Cyclone DDS and GoogleTest
 #   cortex-m7          arm-none-eabi gcc + newlib (+ libstdc++ headers), qemu-system-arm
 # apt-get as root, or through sudo. Prints how long the install took and how much it added.
-# Usage: toolchains/setup.sh [--check]   (--check: only list what is missing; exit 1 if any)
+# Usage: toolchains/setup.sh [--check]   (--check, or ACS_NO_INSTALL=1 in the environment:
+# install nothing, only report what is missing: exit 0 when nothing is, else exit 1 with the
+# list). Before installing it prints what it is about to install.
 set -euo pipefail
 
 # Native (amd64) packages. cyclonedds-tools stays amd64: the host idlc generates the C code
@@ -28,7 +30,7 @@ foreign=(
 )
 
 check_only=0
-if [ "${1:-}" = "--check" ]; then
+if [ "${1:-}" = "--check" ] || [ "${ACS_NO_INSTALL:-0}" = 1 ]; then
   check_only=1
 fi
 
@@ -67,9 +69,14 @@ if [ ${#missing[@]} -eq 0 ] && [ $need_arch -eq 0 ]; then
 fi
 if [ $check_only -eq 1 ]; then
   [ $need_arch -eq 1 ] && echo "setup: arm64 is not a dpkg foreign architecture"
-  echo "setup: missing: ${missing[*]}"
+  echo "setup: missing ${#missing[@]} of $(( ${#native[@]} + ${#foreign[@]} )): ${missing[*]}"
   exit 1
 fi
+
+echo "setup: will $([ $need_arch -eq 1 ] && echo "add the arm64 dpkg architecture and ")install" \
+  "${#missing[@]} package(s) with ${sudo_cmd[*]:+${sudo_cmd[*]} }apt-get install" \
+  "--no-install-recommends (and what they depend on): ${missing[*]}" \
+  "  (ACS_NO_INSTALL=1 or --check: report only)"
 
 installed_kib() {
   dpkg-query -W -f='${Installed-Size}\n' 2>/dev/null | awk '{s += $1} END {print s + 0}'

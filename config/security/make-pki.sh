@@ -13,8 +13,9 @@
 #   identity_ca.pem  permissions_ca.pem  governance.xml  governance.p7s
 #   ca/identity_ca_key.pem  ca/permissions_ca_key.pem
 #   <name>/cert.pem  <name>/key.pem  <name>/permissions.xml  <name>/permissions.p7s
-# A finished OUT_DIR (OUT_DIR/.complete) is left as it is; delete the folder to make a new one.
-# A team with its own CA replaces this script: see README.md, "DDS Security".
+# A finished OUT_DIR (OUT_DIR/.complete) is left as it is, unless governance.xml or a permissions
+# template is newer than it (then it is made again); delete the folder to make a new one.
+# A team with its own CA replaces this script: see docs/security.md.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 days=${ACS_PKI_DAYS:-365}
@@ -91,7 +92,10 @@ fi
 [ $# -eq 0 ] || die "unknown argument $1"
 
 if [ -f "$out/.complete" ]; then
-  exit 0
+  # Kept, unless a template it was made from changed since (a new topic in a permission).
+  stale=$(find "$here/governance.xml" "$here/permissions" -newer "$out/.complete" -type f 2>/dev/null | head -n 1)
+  [ -z "$stale" ] && exit 0
+  echo "make-pki: $stale is newer than $out: making the test PKI again" >&2
 fi
 rm -rf "$out"
 mkdir -p "$out/ca"

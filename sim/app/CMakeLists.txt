@@ -4,7 +4,9 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 add_executable(acs_sim main.cpp options.cpp runner.cpp run_in_process.cpp run_dds.cpp summary.cpp
   outputs.cpp plots.cpp faults_cli.cpp campaign.cpp)
-target_link_libraries(acs_sim PRIVATE acs::sim_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
+# acs::version: --version prints "acs_sim <acs::build_description()>" (cmake/AcsVersion.cmake).
+target_link_libraries(acs_sim PRIVATE acs::sim_scenario acs::version CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 if(ACS_WITH_DDS)
   target_link_libraries(acs_sim PRIVATE acs::sim_bridge)
 else()

@@ -7,7 +7,7 @@
 namespace acs::sim::app {
 
 void add_fault_options(CLI::App& app, FaultConfig& cfg) {
-  const char* g = "Fault injection (--controller dds-lockstep; see README)";
+  const char* g = "Fault injection (--controller dds-lockstep; see docs/robustness.md)";
   auto prob = CLI::Range(0.0, 1.0);
   app.add_option("--fault-seed", cfg.seed, "Seed of the fault generator")->group(g)->capture_default_str();
   app.add_option("--fault-drop", cfg.drop_rate, "Probability a sample is never sent")

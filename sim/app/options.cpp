@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "acs/version.hpp"
 #include "faults_cli.hpp"
 
 namespace acs::sim::app {
@@ -118,6 +119,10 @@ int parse_options(int argc, char** argv, Options& o) {
       "and the reference plant.\nWrites telemetry.csv, summary.json and the plots psi.png, "
       "rates.png, q_B.png, torque.png into the output directory.",
       "acs_sim"};
+  // Before the required --scenario is checked (CLI11 runs the flag's callback first): prints
+  // "acs_sim <version> (git <describe>)" on stdout and exits 0.
+  app.set_version_flag("--version", std::string("acs_sim ") + acs::build_description(),
+                       "Print the version (and the git description of the build) and exit");
   app.add_option("--scenario", o.scenario_path,
                  "Scenario file (TOML), e.g. config/scenarios/example1.toml")
       ->required()

@@ -6,7 +6,8 @@ target_link_libraries(acs_task_config PUBLIC acs::core)
 
 # The executive and the bus seam's fixed-size memory implementation: no DDS, so the
 # simulator's in-process runs, the unit tests and the fuzzers drive the real executive.
-add_library(acs_task_exec STATIC executive.cpp sample_gate.cpp convert.cpp in_memory_bus.cpp)
+add_library(acs_task_exec STATIC executive.cpp sample_gate.cpp convert.cpp in_memory_bus.cpp
+                          events.cpp log.cpp service_notify.cpp)
 add_library(acs::task_exec ALIAS acs_task_exec)
 target_include_directories(acs_task_exec PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(acs_task_exec PUBLIC acs::core)
@@ -17,7 +18,7 @@ if(ACS_WITH_DDS)
   add_library(acs_task_dds STATIC dds_io.cpp dds_bus.cpp idl_convert.cpp health_publisher.cpp
                                   security.cpp)
   add_library(acs::task_dds ALIAS acs_task_dds)
-  # DDS Security profile (README "DDS Security"): init-time checks of the certificates and
+  # DDS Security profile (docs/security.md): init-time checks of the certificates and
   # signed documents with libcrypto. Without it the secure profile reports "no support".
   find_package(OpenSSL COMPONENTS Crypto)
   if(OPENSSL_FOUND)
@@ -31,5 +32,5 @@ if(ACS_WITH_DDS)
                         CycloneDDS::ddsc Threads::Threads)
 
   add_executable(acs_task main.cpp)
-  target_link_libraries(acs_task PRIVATE acs_task_dds)
+  target_link_libraries(acs_task PRIVATE acs_task_dds acs::version)
 endif()

@@ -205,6 +205,8 @@ bool DdsBus::write_health(const ControllerHealthMsg& h) noexcept {
   return true;
 }
 
+bool DdsBus::write_event(const EventMsg& e) noexcept { return health_pub_.submit_event(e); }
+
 bool DdsBus::wait_for_data(std::int64_t timeout_ns) noexcept { return io_->wait_for_data(timeout_ns); }
 
 bool DdsBus::writer_alive(WriterId w) noexcept {

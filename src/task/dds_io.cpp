@@ -1,5 +1,7 @@
 #include "acs/task/dds_io.hpp"
 
+#include "acs/task/log.hpp"
+
 #include <cstdio>
 #include <cstring>
 
@@ -169,10 +171,10 @@ std::uint8_t DdsIo::classify(Pin& pin, dds_instance_handle_t writer) noexcept {
     pin.refused_writers.fetch_add(1);
     char want[13];
     format_prefix(pin.prefix, want);
-    std::fprintf(stderr,
-                 "DDS Security: %s: refused writer %s (participant GUID prefix %.12s...): not the "
-                 "pinned %s (%s...); its samples are counted and dropped\n",
-                 pin.topic, got, got, pin.label, want);
+    log_line(Severity::kWarning,
+             "DDS Security: %s: refused writer %s (participant GUID prefix %.12s...): not the "
+             "pinned %s (%s...); its samples are counted and dropped",
+             pin.topic, got, got, pin.label, want);
   }
   return verdict;
 }
@@ -253,12 +255,47 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
   dds_qos_t* qos_deep = dds_create_qos();
   dds_copy_qos(qos_deep, qos);
   dds_qset_history(qos_deep, DDS_HISTORY_KEEP_LAST, 8);
+  // Health: TRANSIENT_LOCAL, so a reader that joins late (a console, a restarted simulator)
+  // gets the newest snapshot at once; the writer keeps that one only (depth 1), readers 8.
+  dds_qos_t* qos_health_w = dds_create_qos();
+  dds_copy_qos(qos_health_w, qos_deep);
+  dds_qset_durability(qos_health_w, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(qos_health_w, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qos_t* qos_health_r = dds_create_qos();
+  dds_copy_qos(qos_health_r, qos_deep);
+  dds_qset_durability(qos_health_r, DDS_DURABILITY_TRANSIENT_LOCAL);
+  // Events: reliable whatever the sample topics use (every event matters), TRANSIENT_LOCAL
+  // with the newest kEventHistory kept for late joiners; sporadic, so no deadline.
+  dds_qos_t* qos_event_w = dds_create_qos();
+  dds_copy_qos(qos_event_w, qos);
+  dds_qset_reliability(qos_event_w, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(qos_event_w, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(qos_event_w, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(kEventHistory));
+  // What a TRANSIENT_LOCAL writer keeps for late joiners is its durability-service history
+  // (Cyclone's default: the last one).
+  dds_qset_durability_service(qos_event_w, 0, DDS_HISTORY_KEEP_LAST,
+                              static_cast<int32_t>(kEventHistory), DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  dds_qset_deadline(qos_event_w, DDS_INFINITY);
+  dds_qos_t* qos_event_r = dds_create_qos();
+  dds_copy_qos(qos_event_r, qos_event_w);
+  dds_qset_history(qos_event_r, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(2 * kEventHistory));
+  dds_qos_t* owned_qos[] = {qos, qos_deep, qos_health_w, qos_health_r, qos_event_w, qos_event_r};
+  auto delete_qos = [&owned_qos]() {
+    for (dds_qos_t*& q : owned_qos) {
+      if (q != nullptr) {
+        dds_delete_qos(q);
+        q = nullptr;
+      }
+    }
+  };
 
   // Only the topics this role uses: on the secure bus a topic needs a permission.
   const bool use_sample = role != Role::kOperator;
   const bool use_torque = role != Role::kOperator;
   const bool use_mode = role != Role::kPlant || !secure_;
   const bool use_health = true;
+  const bool use_event = role != Role::kPlant;
   struct TopicSpec {
     bool used;
     const dds_topic_descriptor_t* desc;
@@ -270,7 +307,8 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
       {use_sample, &acs_msg_SensorSample_desc, "acs_SensorSample", qos, 0},
       {use_torque, &acs_msg_TorqueCommand_desc, "acs_TorqueCommand", qos, 0},
       {use_mode, &acs_msg_ModeCommand_desc, "acs_ModeCommand", qos_deep, 0},
-      {use_health, &acs_msg_ControllerHealth_desc, "acs_ControllerHealth", qos_deep, 0},
+      {use_health, &acs_msg_ControllerHealth_desc, "acs_ControllerHealth", qos_health_w, 0},
+      {use_event, &acs_msg_Event_desc, "acs_Event", qos_event_w, 0},
   };
   for (TopicSpec& t : topics) {
     if (!t.used) {
@@ -291,14 +329,12 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
       filter.arg = topic_pin;
       const dds_return_t frc = dds_set_topic_filter_extended(t.topic, &filter);
       if (frc < 0) {
-        dds_delete_qos(qos);
-        dds_delete_qos(qos_deep);
+        delete_qos();
         return fail("set the writer pin (topic filter)", frc);
       }
     }
     if (t.topic < 0) {
-      dds_delete_qos(qos);
-      dds_delete_qos(qos_deep);
+      delete_qos();
       char what[128];
       std::snprintf(what, sizeof what, "create topic %s (%s participant)", t.name, role_name(role));
       return fail(what, t.topic);
@@ -308,6 +344,7 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
   const dds_entity_t t_torque = topics[1].topic;
   const dds_entity_t t_mode = topics[2].topic;
   const dds_entity_t t_health = topics[3].topic;
+  const dds_entity_t t_event = topics[4].topic;
   // Listeners are given at creation: Cyclone 0.10.2 does not fire pending events on a
   // later dds_set_listener.
   dds_listener_t* listener = dds_create_listener(this);
@@ -330,13 +367,14 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
     mode_reader_ = dds_create_reader(participant_, t_mode, qos_deep,
                                      cmd_pinned ? pinned_command_listener : nullptr);
     torque_writer_ = dds_create_writer(participant_, t_torque, qos, nullptr);
-    health_writer_ = dds_create_writer(participant_, t_health, qos_deep, nullptr);
+    health_writer_ = dds_create_writer(participant_, t_health, qos_health_w, nullptr);
+    event_writer_ = dds_create_writer(participant_, t_event, qos_event_w, nullptr);
     primary = sample_reader_;
     pins_[kCommandPin].reader = cmd_pinned ? mode_reader_ : 0;
   } else if (role == Role::kPlant) {
     torque_reader_ = dds_create_reader(participant_, t_torque, qos,
                                        cmd_pinned ? pinned_listener : listener);
-    health_reader_ = dds_create_reader(participant_, t_health, qos_deep, nullptr);
+    health_reader_ = dds_create_reader(participant_, t_health, qos_health_r, nullptr);
     sample_writer_ = dds_create_writer(participant_, t_sample, qos, nullptr);
     if (use_mode) {
       mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
@@ -344,17 +382,18 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
     primary = torque_reader_;
     pins_[kCommandPin].reader = cmd_pinned ? torque_reader_ : 0;
   } else {
-    health_reader_ = dds_create_reader(participant_, t_health, qos_deep, nullptr);
+    health_reader_ = dds_create_reader(participant_, t_health, qos_health_r, nullptr);
+    event_reader_ = dds_create_reader(participant_, t_event, qos_event_r, nullptr);
     mode_writer_ = dds_create_writer(participant_, t_mode, qos_deep, nullptr);
     primary = health_reader_;
   }
   dds_delete_listener(listener);
   dds_delete_listener(pinned_listener);
   dds_delete_listener(pinned_command_listener);
-  dds_delete_qos(qos);
-  dds_delete_qos(qos_deep);
-  const dds_entity_t ents[] = {sample_reader_, mode_reader_, torque_writer_, health_writer_,
-                               torque_reader_, health_reader_, sample_writer_, mode_writer_};
+  delete_qos();
+  const dds_entity_t ents[] = {sample_reader_, mode_reader_,  torque_writer_, health_writer_,
+                               torque_reader_, health_reader_, sample_writer_, mode_writer_,
+                               event_writer_,  event_reader_};
   for (dds_entity_t e : ents) {
     if (e < 0) {
       return fail("create reader/writer", e);
@@ -377,6 +416,14 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
     if (rc < 0) {
       return fail("attach waitset", rc);
     }
+  } else if (role == Role::kOperator) {
+    // Events wake the operator too (a console waits for its command's acknowledgement).
+    command_condition_ = dds_create_readcondition(event_reader_, DDS_ANY_STATE);
+    rc = command_condition_ < 0 ? command_condition_
+                                : dds_waitset_attach(waitset_, command_condition_, event_reader_);
+    if (rc < 0) {
+      return fail("attach waitset", rc);
+    }
   }
   return true;
 }
@@ -389,6 +436,7 @@ void DdsIo::close() noexcept {
   sample_reader_ = sample_writer_ = second_sample_writer_ = torque_reader_ = torque_writer_ = 0;
   second_torque_writer_ = 0;
   mode_reader_ = mode_writer_ = health_reader_ = health_writer_ = 0;
+  event_reader_ = event_writer_ = 0;
   waitset_ = primary_condition_ = command_condition_ = 0;
   for (Pin& p : pins_) {
     p.reader = 0;
@@ -515,6 +563,12 @@ bool DdsIo::write_torque(const acs_msg_TorqueCommand& cmd) noexcept {
 }
 bool DdsIo::write_health(const acs_msg_ControllerHealth& h) noexcept {
   return health_writer_ > 0 && dds_write(health_writer_, &h) == DDS_RETCODE_OK;
+}
+bool DdsIo::write_event(const acs_msg_Event& e) noexcept {
+  return event_writer_ > 0 && dds_write(event_writer_, &e) == DDS_RETCODE_OK;
+}
+int DdsIo::take_events(acs_msg_Event* out, std::uint32_t max, TakeInfo* info) noexcept {
+  return take(event_reader_, out, max, info, nullptr);
 }
 bool DdsIo::write_sample(const acs_msg_SensorSample& s) noexcept {
   return sample_writer_ > 0 && dds_write(sample_writer_, &s) == DDS_RETCODE_OK;

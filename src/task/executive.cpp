@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "acs/task/convert.hpp"
+#include "acs/task/log.hpp"
 
 namespace acs::task {
 
@@ -34,10 +35,9 @@ std::size_t heap_in_use_bytes() noexcept {
   return mi.uordblks + mi.hblkhd;
 }
 void report_heap(std::size_t after_init) noexcept {
-  std::fprintf(stderr,
-               "acs_task: heap in use (mallinfo2, all threads): after init %zu bytes, at exit "
-               "%zu bytes\n",
-               after_init, heap_in_use_bytes());
+  log_line(Severity::kInfo,
+           "heap in use (mallinfo2, all threads): after init %zu bytes, at exit %zu bytes",
+           after_init, heap_in_use_bytes());
 }
 
 }  // namespace
@@ -84,7 +84,132 @@ bool Executive::init(const TaskConfig& cfg, Bus& bus, Clock& clock) noexcept {
   last_health_ns_ = last_valid_rx_ns_;
   cycles_at_last_health_ = 0;
   received_at_last_health_ = 0;
-  return controller_.configure(cfg.controller).status == Status::kOk;
+  loop_passes_.store(0, std::memory_order_relaxed);
+  out_ = ControllerOutputs{};
+  if (controller_.configure(cfg.controller).status != Status::kOk) {
+    return false;
+  }
+  reported_ = Reported{};
+  reported_.mode = controller_.mode();
+  reported_.phase = out_.pass_phase;
+  return true;
+}
+
+Mode Executive::reported_mode() const noexcept {
+  // Before the first sample the torque is zero and the health says SAFE, but nothing has
+  // been lost: the events report the configured mode until a link that existed is lost.
+  return ever_committed_ && !health_.link_ok ? Mode::kSafe : controller_.mode();
+}
+
+void Executive::emit(EventCode code, const std::int64_t (&a)[4], const double (&x)[2]) noexcept {
+  EventMsg e;
+  e.t_ns = last_sample_t_ns_;
+  e.wall_ns = bus_->wall_time_ns();
+  e.severity = severity_of(code);
+  e.code = code;
+  e.mode = static_cast<std::uint8_t>(reported_mode());
+  for (int i = 0; i < 4; ++i) {
+    e.a[i] = a[i];
+  }
+  e.x[0] = x[0];
+  e.x[1] = x[1];
+  ++health_.events;
+  if (!bus_->write_event(e)) {
+    ++health_.events_dropped;
+  }
+}
+
+void Executive::announce(EventCode code, std::int64_t a0, std::int64_t a1, std::int64_t a2,
+                         double x0, double x1) noexcept {
+  if (bus_ != nullptr) {
+    emit(code, {a0, a1, a2, 0}, {x0, x1});
+  }
+}
+
+void Executive::observe(EventCause context) noexcept {
+  const ControllerCounters& c = controller_.counters();
+  Reported& r = reported_;
+  const double t1_s = controller_.plan().valid() ? controller_.plan().t1_s() : 0.0;
+  // Plans first: a refused plan explains the mode change that follows it.
+  if (c.plans_built > r.plans_built) {
+    emit(EventCode::kPlanBuilt, {static_cast<std::int64_t>(c.plans_built), 0, 0, 0},
+         {t1_s, out_.time_to_go_s});
+  }
+  if (c.plans_repaired > r.plans_repaired) {
+    emit(EventCode::kPlanRepaired, {static_cast<std::int64_t>(c.plans_repaired), 0, 0, 0},
+         {t1_s, 0.0});
+  }
+  if (c.plans_refused > r.plans_refused) {
+    emit(EventCode::kPlanRefused,
+         {static_cast<std::int64_t>(c.plans_refused), static_cast<std::int64_t>(out_.status), 0, 0},
+         {0.0, 0.0});
+  }
+  const Mode now_mode = reported_mode();
+  if (now_mode != r.mode) {
+    EventCause cause = context;
+    if (c.safe_entries > r.safe_entries && context != EventCause::kLinkLoss) {
+      cause = EventCause::kInputFault;
+    } else if (c.recoveries > r.recoveries) {
+      cause = EventCause::kRecovery;
+    } else if (c.plans_refused > r.plans_refused) {
+      cause = EventCause::kPlanRefused;
+    }
+    const auto from = static_cast<std::int64_t>(r.mode);
+    const auto to = static_cast<std::int64_t>(now_mode);
+    const auto why = static_cast<std::int64_t>(cause);
+    r.mode = now_mode;  // before emit: the event carries the new mode
+    if (now_mode == Mode::kSafe) {
+      emit(EventCode::kSafeEntered, {why, from, static_cast<std::int64_t>(out_.status), 0},
+           {0.0, 0.0});
+    } else if (from == static_cast<std::int64_t>(Mode::kSafe)) {
+      emit(EventCode::kSafeExited, {why, to, 0, 0}, {0.0, 0.0});
+    } else {
+      emit(EventCode::kModeChanged, {from, to, why, 0}, {0.0, 0.0});
+    }
+  }
+  if (out_.pass_phase != r.phase) {
+    emit(EventCode::kPassPhaseChanged,
+         {static_cast<std::int64_t>(r.phase), static_cast<std::int64_t>(out_.pass_phase), 0, 0},
+         {0.0, 0.0});
+    r.phase = out_.pass_phase;
+  }
+  if (out_.visibility_valid) {
+    if (r.visibility_known && out_.visible != r.visible) {
+      emit(out_.visible ? EventCode::kAcquisition : EventCode::kLossOfSignal, {0, 0, 0, 0},
+           {out_.elevation_rad, out_.range_m});
+    }
+    r.visibility_known = true;
+    r.visible = out_.visible;
+  }
+  if (health_.sample_writers_seen > r.writers_seen) {
+    if (health_.sample_writers_seen > 1) {
+      emit(EventCode::kSensorWriterCompeting,
+           {static_cast<std::int64_t>(health_.sample_writers_seen),
+            static_cast<std::int64_t>(gate_.active_writer()), 0, 0},
+           {0.0, 0.0});
+    }
+    r.writers_seen = health_.sample_writers_seen;
+  }
+  if (health_.sample_writer_switches > r.switches) {
+    emit(EventCode::kSensorWriterSwitched,
+         {static_cast<std::int64_t>(gate_.active_writer()),
+          static_cast<std::int64_t>(health_.sample_writer_switches), 0, 0},
+         {0.0, 0.0});
+    r.switches = health_.sample_writer_switches;
+  }
+  if (health_.stream_restarts > r.restarts) {
+    emit(EventCode::kStreamResynced, {1, 0, 0, 0}, {0.0, 0.0});
+    r.restarts = health_.stream_restarts;
+  }
+  if (health_.resyncs > r.resyncs) {
+    emit(EventCode::kStreamResynced, {2, 0, 0, 0}, {0.0, 0.0});
+    r.resyncs = health_.resyncs;
+  }
+  r.plans_built = c.plans_built;
+  r.plans_repaired = c.plans_repaired;
+  r.plans_refused = c.plans_refused;
+  r.safe_entries = c.safe_entries;
+  r.recoveries = c.recoveries;
 }
 
 void Executive::handle_commands(std::int64_t now) noexcept {
@@ -105,6 +230,10 @@ void Executive::handle_commands(std::int64_t now) noexcept {
     if (commands_gate_.check(r.writer, r.msg.counter, now) == CommandVerdict::kRepeat) {
       ++health_.commands_replayed;  // a repeat or an old command of this writer: refused
       last_command_status_ = Status::kRepeatedCommand;
+      emit(EventCode::kCommandRefused,
+           {static_cast<std::int64_t>(r.msg.counter), static_cast<std::int64_t>(r.writer),
+            static_cast<std::int64_t>(r.msg.kind), static_cast<std::int64_t>(last_command_status_)},
+           {0.0, 0.0});
       continue;
     }
     last_command_status_ = apply_mode_command(controller_, r.msg);
@@ -113,6 +242,14 @@ void Executive::handle_commands(std::int64_t now) noexcept {
     } else {
       ++health_.commands_rejected;
     }
+    // The acknowledgement of this command, after the mode change it caused (acs_ctl waits
+    // for its counter; the health's last_command_* shows only the newest of a take).
+    observe(EventCause::kCommand);
+    emit(last_command_status_ == Status::kOk ? EventCode::kCommandAccepted
+                                             : EventCode::kCommandRefused,
+         {static_cast<std::int64_t>(r.msg.counter), static_cast<std::int64_t>(r.writer),
+          static_cast<std::int64_t>(r.msg.kind), static_cast<std::int64_t>(last_command_status_)},
+         {0.0, 0.0});
   }
   health_.command_writers_seen = commands_gate_.writers_seen();
   publish_health();  // acknowledges each command's counter at once
@@ -195,10 +332,18 @@ bool Executive::process_sample(const ReceivedSample& r, std::int64_t now, bool r
       case StreamStart::kFirst:
       case StreamStart::kNone: break;
     }
+    const bool first = !ever_committed_;
+    const bool was_lost = lost_announced_ && ever_committed_;
     ever_committed_ = true;
-    last_valid_rx_ns_ = now;
     health_.link_ok = true;
     lost_announced_ = false;
+    if (first) {
+      emit(EventCode::kStreamStarted, {static_cast<std::int64_t>(r.writer), 0, 0, 0}, {0.0, 0.0});
+    } else if (was_lost) {
+      emit(EventCode::kLinkRecovered, {0, 0, 0, 0},
+           {static_cast<double>(now - last_valid_rx_ns_) * 1e-9, 0.0});
+    }
+    last_valid_rx_ns_ = now;
   } else {
     ++health_.samples_rejected;
     gate_.note_refused_in_order(a, s.sequence);
@@ -209,6 +354,7 @@ bool Executive::process_sample(const ReceivedSample& r, std::int64_t now, bool r
   } else {
     ++health_.publish_errors;
   }
+  observe(EventCause::kAutomatic);
   const std::int64_t exec = clock_->monotonic_ns() - t0;
   health_.last_exec_ns = exec;
   if (exec > health_.max_exec_ns) {
@@ -231,6 +377,7 @@ void Executive::check_link(std::int64_t now) noexcept {
   // the first sample there was no stream to lose, and the first one starts the controller as
   // it would have within the timeout (a run must not depend on how long its simulator took
   // to start). Meanwhile the torque is zero and the health says SAFE, as for a loss.
+  const double silent_s = static_cast<double>(now - last_valid_rx_ns_) * 1e-9;
   if (ever_committed_) {
     ++health_.link_losses;
     controller_.declare_input_loss();
@@ -239,6 +386,13 @@ void Executive::check_link(std::int64_t now) noexcept {
   }
   health_.link_ok = false;
   lost_announced_ = true;
+  if (ever_committed_) {
+    emit(EventCode::kLinkLost, {static_cast<std::int64_t>(health_.link_losses), 0, 0, 0},
+         {silent_s, 0.0});
+  } else {
+    emit(EventCode::kNoSamplesYet, {0, 0, 0, 0}, {silent_s, 0.0});
+  }
+  observe(EventCause::kLinkLoss);
   publish_zero_torque();
   publish_health();
 }
@@ -396,16 +550,17 @@ int Executive::run_realtime(const std::atomic<bool>& stop) noexcept {
       rc = 1;
       break;
     }
+    note_loop_pass();
     next += period;
   }
   alloc_probe_stop();
-  std::fprintf(stderr,
-               "acs_task: wake-up lateness over %llu ticks: p50 %lld ns, p99 %lld ns, max %lld ns "
-               "(histogram, 1 us bins below 2 ms)\n",
-               static_cast<unsigned long long>(lateness_.count()),
-               static_cast<long long>(lateness_.quantile_ns(0.50)),
-               static_cast<long long>(lateness_.quantile_ns(0.99)),
-               static_cast<long long>(lateness_.max_ns()));
+  log_line(Severity::kInfo,
+           "wake-up lateness over %llu ticks: p50 %lld ns, p99 %lld ns, max %lld ns "
+           "(histogram, 1 us bins below 2 ms)",
+           static_cast<unsigned long long>(lateness_.count()),
+           static_cast<long long>(lateness_.quantile_ns(0.50)),
+           static_cast<long long>(lateness_.quantile_ns(0.99)),
+           static_cast<long long>(lateness_.max_ns()));
   report_heap(heap_after_init_bytes_);
   return rc;
 }
@@ -423,6 +578,7 @@ int Executive::run_lockstep(const std::atomic<bool>& stop) noexcept {
       rc = 1;
       break;
     }
+    note_loop_pass();
   }
   alloc_probe_stop();
   report_heap(heap_after_init_bytes_);

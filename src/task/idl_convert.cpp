@@ -176,4 +176,36 @@ ControllerHealthMsg from_idl(const acs_msg_ControllerHealth& m) noexcept {
   return h;
 }
 
+acs_msg_Event to_idl(const EventMsg& e) noexcept {
+  acs_msg_Event m{};
+  m.sequence_number = e.sequence;
+  m.t_ns = e.t_ns;
+  m.wall_ns = e.wall_ns;
+  m.severity = static_cast<std::uint8_t>(e.severity);
+  m.code = static_cast<std::uint16_t>(e.code);
+  m.mode = e.mode;
+  for (int i = 0; i < 4; ++i) {
+    m.a[i] = e.a[i];
+  }
+  m.x[0] = e.x[0];
+  m.x[1] = e.x[1];
+  return m;
+}
+
+EventMsg from_idl(const acs_msg_Event& m) noexcept {
+  EventMsg e;
+  e.sequence = m.sequence_number;
+  e.t_ns = m.t_ns;
+  e.wall_ns = m.wall_ns;
+  e.severity = static_cast<Severity>(m.severity);  // a reader checks the range (acs_ctl)
+  e.code = static_cast<EventCode>(m.code);
+  e.mode = m.mode;
+  for (int i = 0; i < 4; ++i) {
+    e.a[i] = m.a[i];
+  }
+  e.x[0] = m.x[0];
+  e.x[1] = m.x[1];
+  return e;
+}
+
 }  // namespace acs::task

@@ -6,6 +6,9 @@ void InMemoryBus::reset() noexcept {
   samples_.clear();
   commands_.clear();
   torques_.clear();
+  events_.clear();
+  event_sequence_ = 0;
+  event_overflows_ = 0;
   health_ = ControllerHealthMsg{};
   health_new_ = false;
   health_written_ = 0;
@@ -123,6 +126,27 @@ bool InMemoryBus::write_health(const ControllerHealthMsg& h) noexcept {
   health_new_ = true;
   ++health_written_;
   return true;
+}
+
+bool InMemoryBus::write_event(const EventMsg& e) noexcept {
+  if (fail_writes_) {
+    return false;
+  }
+  EventMsg numbered = e;
+  numbered.sequence = ++event_sequence_;
+  if (!events_.push(numbered)) {
+    ++event_overflows_;  // the oldest unread event was pushed out
+    return false;
+  }
+  return true;
+}
+
+int InMemoryBus::take_events(EventMsg* out, std::uint32_t max) noexcept {
+  int n = 0;
+  while (static_cast<std::uint32_t>(n) < max && events_.pop(out[n])) {
+    ++n;
+  }
+  return n;
 }
 
 bool InMemoryBus::wait_for_data(std::int64_t /*timeout_ns*/) noexcept {

@@ -1,6 +1,9 @@
 // acs_task: the attitude-controller task.
 //   acs_task --config FILE [--domain N] [--lockstep] [--check-config] [--security DIR]
 // Exit codes: 0 clean stop, 1 runtime failure (bus), 2 bad command line or configuration.
+// Log lines on stderr carry their syslog priority when stderr is the journal
+// (acs/task/log.hpp); under systemd (Type=notify) it reports READY after init, pings the
+// watchdog while the control loop advances and reports STOPPING (acs/task/service_notify.hpp).
 #include <sched.h>
 #include <sys/mman.h>
 
@@ -11,10 +14,14 @@
 #include <cstring>
 
 #include "acs/task/config.hpp"
-#include "acs/task/executive.hpp"
 #include "acs/task/dds_bus.hpp"
 #include "acs/task/dds_io.hpp"
+#include "acs/task/events.hpp"
+#include "acs/task/executive.hpp"
+#include "acs/task/log.hpp"
 #include "acs/task/security.hpp"
+#include "acs/task/service_notify.hpp"
+#include "acs/version.hpp"
 
 namespace {
 
@@ -22,9 +29,15 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
 
+using acs::task::Severity;
+using acs::task::log_line;
+
 void usage(std::FILE* f) {
   std::fprintf(f,
                "usage: acs_task --config FILE [--domain N] [--lockstep] [--check-config]\n"
+               "Attitude-controller task (uniaxial pointing, vector-motion model): reads sensor\n"
+               "samples and operator commands over Cyclone DDS, publishes torque commands,\n"
+               "health and events.\n"
                "  --config FILE    task configuration (TOML), validated whole before start\n"
                "  --domain N       DDS domain id 0..230 (overrides [dds] domain_id)\n"
                "  --lockstep       step on each new sample with the sample's time (the\n"
@@ -35,10 +48,18 @@ void usage(std::FILE* f) {
                "  --security DIR   DDS Security profile: identity DIR/controller, CAs and\n"
                "                   governance in DIR, ModeCommands accepted only from the\n"
                "                   participant of DIR/operator/cert.pem, SensorSamples only\n"
-               "                   from DIR/actuator/cert.pem (README \"DDS Security\")\n"
+               "                   from DIR/actuator/cert.pem (docs/security.md)\n"
                "  --alloc-probe-warmup N  (tests) count heap allocations on the control\n"
                "                   thread after N cycles; needs a probe build\n"
-               "Environment: CYCLONEDDS_URI selects the DDS configuration.\n");
+               "  --version        print the version and exit\n"
+               "  -h, --help       print this help and exit\n"
+               "Exit status: 0 clean stop (SIGTERM, SIGINT), 1 runtime failure (DDS), 2 bad\n"
+               "command line or configuration.\n"
+               "Environment: CYCLONEDDS_URI selects the DDS configuration; NOTIFY_SOCKET and\n"
+               "WATCHDOG_USEC (set by systemd for a Type=notify unit) enable the readiness\n"
+               "and watchdog notifications; ACS_LOG_PRIORITY_PREFIX=1|0 forces the syslog\n"
+               "priority prefix of the log lines on or off (default: on when stderr is the\n"
+               "journal).\n");
 }
 
 // Decimal digits only (no sign, no space, no base prefix), at most `max`.
@@ -61,9 +82,26 @@ bool parse_uint(const char* s, unsigned long max, unsigned long& out) {
   return true;
 }
 
+// The configuration file's FNV-1a 64 fingerprint (init time), 0 if it cannot be read.
+std::uint64_t file_fingerprint(const char* path) {
+  std::FILE* f = std::fopen(path, "rb");
+  if (f == nullptr) {
+    return 0;
+  }
+  std::uint64_t h = 14695981039346656037ULL;
+  unsigned char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+    h = acs::task::fnv1a64(buf, n, h);
+  }
+  std::fclose(f);
+  return h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  acs::task::log_init("acs_task");
   const char* config_path = nullptr;
   const char* security_dir = nullptr;
   bool lockstep = false;
@@ -80,13 +118,13 @@ int main(int argc, char** argv) {
       // 0..230: the domains Cyclone DDS can map to ports (232 is its limit) that the
       // security permissions also grant (config/security/permissions: 0..230).
       if (!parse_uint(argv[++i], 230, domain)) {
-        std::fprintf(stderr, "acs_task: --domain: expected an integer 0..230, got '%s'\n", argv[i]);
+        log_line(Severity::kError, "--domain: expected an integer 0..230, got '%s'", argv[i]);
         return 2;
       }
       have_domain = true;
     } else if (std::strcmp(a, "--alloc-probe-warmup") == 0 && has_value) {
       if (!parse_uint(argv[++i], 1000000000UL, probe_warmup)) {
-        std::fprintf(stderr, "acs_task: --alloc-probe-warmup: expected a count, got '%s'\n", argv[i]);
+        log_line(Severity::kError, "--alloc-probe-warmup: expected a count, got '%s'", argv[i]);
         return 2;
       }
     } else if (std::strcmp(a, "--security") == 0 && has_value) {
@@ -97,17 +135,20 @@ int main(int argc, char** argv) {
       check_only = true;
     } else if (std::strcmp(a, "--print-config-reference") == 0) {
       return acs::task::print_config_reference(stdout) ? 0 : 1;
+    } else if (std::strcmp(a, "--version") == 0) {
+      std::printf("acs_task %s\n", acs::build_description());
+      return 0;
     } else if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
       usage(stdout);
       return 0;
     } else {
-      std::fprintf(stderr, "acs_task: unknown or incomplete argument '%s'\n", a);
+      log_line(Severity::kError, "unknown or incomplete argument '%s'", a);
       usage(stderr);
       return 2;
     }
   }
   if (config_path == nullptr) {
-    std::fprintf(stderr, "acs_task: --config FILE is required\n");
+    log_line(Severity::kError, "--config FILE is required");
     usage(stderr);
     return 2;
   }
@@ -116,7 +157,7 @@ int main(int argc, char** argv) {
   static acs::task::TaskConfig cfg;
   static acs::task::ConfigError err;
   if (!acs::task::load_task_config(config_path, cfg, err)) {
-    std::fprintf(stderr, "acs_task: %s\n", err.message);
+    log_line(Severity::kError, "%s", err.message);
     return 2;
   }
   if (have_domain) {
@@ -143,8 +184,8 @@ int main(int argc, char** argv) {
                                                     sizeof sec_err);
     }
     if (st != acs::task::SecurityStatus::kOk) {
-      std::fprintf(stderr, "acs_task: secure profile (--security %s): %s [%s]\n", security_dir,
-                   sec_err, acs::task::to_string(st));
+      log_line(Severity::kError, "secure profile (--security %s): %s [%s]", security_dir,
+               sec_err, acs::task::to_string(st));
       return 2;
     }
     char own[13];
@@ -153,10 +194,10 @@ int main(int argc, char** argv) {
     acs::task::format_prefix(security.own_prefix, own);
     acs::task::format_prefix(security.pin_prefix, pin);
     acs::task::format_prefix(security.sample_pin_prefix, sample_pin);
-    std::fprintf(stderr,
-                 "acs_task: secure profile: identity %s (GUID prefix %s...), ModeCommand only from "
-                 "the operator (%s...), SensorSample only from the actuator (%s...)\n",
-                 security.identity_cert, own, pin, sample_pin);
+    log_line(Severity::kInfo,
+             "secure profile: identity %s (GUID prefix %s...), ModeCommand only from the "
+             "operator (%s...), SensorSample only from the actuator (%s...)",
+             security.identity_cert, own, pin, sample_pin);
   }
   if (check_only) {
     std::printf("acs_task: %s: configuration valid (rate %g Hz, guidance %s, mode %s)\n",
@@ -171,64 +212,121 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  // systemd (Type=notify): checked before DDS starts, so that a malformed environment stops
+  // start-up with its reason instead of a watchdog kill later.
+  static acs::task::ServiceNotifier notifier;
+  char notify_err[256];
+  if (!notifier.open_from_environment(notify_err, sizeof notify_err)) {
+    log_line(Severity::kError, "%s", notify_err);
+    return 2;
+  }
+
   static acs::task::DdsIo io;
   char dds_err[512];
   if (!io.open(acs::task::DdsIo::Role::kController, cfg.dds.domain_id, cfg.dds, dds_err,
                sizeof dds_err, security_dir != nullptr ? &security : nullptr)) {
-    std::fprintf(stderr, "acs_task: %s\n", dds_err);
+    log_line(Severity::kError, "%s", dds_err);
     return 1;
   }
   static acs::task::DdsBus bus;
   static acs::task::MonotonicClock clock;
   static acs::task::Executive exec;
   if (!bus.start(io)) {
-    std::fprintf(stderr, "acs_task: the telemetry thread could not be started\n");
+    log_line(Severity::kError, "the telemetry thread could not be started");
     return 1;
   }
   if (!exec.init(cfg, bus, clock)) {
-    std::fprintf(stderr, "acs_task: the executive refused the configuration (%s)\n", config_path);
+    log_line(Severity::kError, "the executive refused the configuration (%s)", config_path);
     return 2;
   }
   exec.set_alloc_probe_warmup(probe_warmup);
+  exec.announce(acs::task::EventCode::kConfigLoaded,
+                static_cast<std::int64_t>(file_fingerprint(config_path)),
+                static_cast<std::int64_t>(cfg.controller.guidance.kind),
+                static_cast<std::int64_t>(cfg.controller.initial_mode), cfg.executive.rate_hz);
 
   if (cfg.executive.mlockall && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    std::fprintf(stderr, "acs_task: warning: mlockall not permitted (%s); running unlocked\n",
-                 std::strerror(errno));
+    log_line(Severity::kWarning, "mlockall not permitted (%s); running unlocked",
+             std::strerror(errno));
   }
   if (cfg.executive.realtime_priority > 0) {
     sched_param sp{};
     sp.sched_priority = cfg.executive.realtime_priority;
     if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-      std::fprintf(stderr, "acs_task: warning: SCHED_FIFO %d not permitted (%s)\n",
-                   cfg.executive.realtime_priority, std::strerror(errno));
+      log_line(Severity::kWarning, "SCHED_FIFO %d not permitted (%s)",
+               cfg.executive.realtime_priority, std::strerror(errno));
     }
   }
-  std::fprintf(stderr, "acs_task: running %s on domain %u (%s)\n",
-               lockstep ? "lockstep" : "realtime", cfg.dds.domain_id, config_path);
-  std::fflush(stderr);
+
+  // The watchdog pings from a thread of its own, half of WatchdogSec apart, and only while
+  // the control loop advances. A loop slower than that interval would look stalled.
+  static acs::task::ServiceWatchdog watchdog;
+  if (notifier.watchdog_usec() > 0) {
+    const std::int64_t interval_ns = notifier.watchdog_usec() * 1000 / 2;
+    // Lockstep passes at least every 100 ms (its wait for data); realtime once per period.
+    const std::int64_t pass_ns = lockstep ? 100'000'000LL : exec.period_ns();
+    if (pass_ns >= interval_ns) {
+      log_line(Severity::kError,
+               "WatchdogSec (%.3f s) is too short for a control loop that passes every %.3f s: "
+               "the watchdog needs at least 2 passes per half of it; set WatchdogSec >= %.3f s",
+               static_cast<double>(notifier.watchdog_usec()) * 1e-6,
+               static_cast<double>(pass_ns) * 1e-9, static_cast<double>(pass_ns) * 4e-9);
+      return 2;
+    }
+    if (!watchdog.start(notifier, exec.loop_pass_counter(), interval_ns, &bus)) {
+      log_line(Severity::kError, "the service watchdog thread could not be started");
+      return 1;
+    }
+  }
+  log_line(Severity::kInfo, "%s: running %s on domain %u (%s)", acs::build_description(),
+           lockstep ? "lockstep" : "realtime", cfg.dds.domain_id, config_path);
+  exec.announce(acs::task::EventCode::kTaskStarted, lockstep ? 1 : 0,
+                static_cast<std::int64_t>(cfg.dds.domain_id), 0, cfg.executive.rate_hz);
+  if (notifier.enabled()) {
+    char status[160];
+    std::snprintf(status, sizeof status, "READY=1\nSTATUS=%s on domain %u, %g Hz",
+                  lockstep ? "lockstep" : "realtime", cfg.dds.domain_id, cfg.executive.rate_hz);
+    if (!notifier.send(status)) {
+      log_line(Severity::kWarning, "READY could not be sent to NOTIFY_SOCKET (%s)",
+               std::strerror(errno));
+    }
+  }
 
   const int rc = lockstep ? exec.run_lockstep(g_stop) : exec.run_realtime(g_stop);
 
+  notifier.send("STOPPING=1");
+  watchdog.stop();
   exec.publish_zero_torque();
+  exec.announce(acs::task::EventCode::kTaskStopping, static_cast<std::int64_t>(exec.health().cycles),
+                rc);
   exec.publish_health();
-  bus.stop();  // the telemetry thread writes the last snapshot, then ends
+  bus.stop();  // the telemetry thread writes the last snapshot and events, then ends
   const acs::task::TaskHealth& h = exec.health();
   // One line with every counter of the list (acs/task/health.hpp), name=value.
-  std::fprintf(stderr, "acs_task: stopped:");
-#define ACS_PRINT_COUNTER(name, type, doc) \
-  std::fprintf(stderr, " " #name "=%lld", static_cast<long long>(h.name));
+  char line[acs::task::kMaxLogLine];
+  std::size_t used = 0;
+  auto append = [&line, &used](const char* fmt, auto... args) {
+    if (used < sizeof line) {
+      const int n = std::snprintf(line + used, sizeof line - used, fmt, args...);
+      used += n > 0 ? static_cast<std::size_t>(n) : 0;
+    }
+  };
+  append("%s", "stopped:");
+#define ACS_PRINT_COUNTER(name, type, doc) append(" " #name "=%lld", static_cast<long long>(h.name));
   ACS_TASK_HEALTH_COUNTERS(ACS_PRINT_COUNTER)
 #undef ACS_PRINT_COUNTER
   if (io.pinned()) {
-    std::fprintf(stderr, " refused_by_pin=%llu refused_writers=%u",
-                 static_cast<unsigned long long>(io.refused_samples()), io.refused_writers());
+    append(" refused_by_pin=%llu refused_writers=%u",
+           static_cast<unsigned long long>(io.refused_samples()), io.refused_writers());
   }
   if (io.sample_pinned()) {
-    std::fprintf(stderr, " samples_refused_by_pin=%llu sample_writers_refused=%u",
-                 static_cast<unsigned long long>(io.sample_refused_samples()),
-                 io.sample_refused_writers());
+    append(" samples_refused_by_pin=%llu sample_writers_refused=%u",
+           static_cast<unsigned long long>(io.sample_refused_samples()), io.sample_refused_writers());
   }
-  std::fprintf(stderr, "\n");
+  append(" watchdog_pings=%llu watchdog_withheld=%llu",
+         static_cast<unsigned long long>(watchdog.pings()),
+         static_cast<unsigned long long>(watchdog.withheld()));
+  log_line(rc == 0 ? Severity::kInfo : Severity::kError, "%s", line);
   io.close();
   return rc;
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one benchmark command (issue 6; README "Performance"): builds in Release and measures,
+# The one benchmark command (issue 6; docs/performance.md): builds in Release and measures,
 # in one run, the flight core, the simulator, the loopback, real time and memory, beside the
 # traditional peers (the Lyapunov law on Euler's equations, the IPOPT terminal reorientation).
 #   tests/bench/run.sh     BUILD_DIR (default build-bench/), RT_SECONDS (30), RT_PRIORITY (0)

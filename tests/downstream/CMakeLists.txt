@@ -1,7 +1,7 @@
 # A downstream project built against the installed acs package (tests/downstream/run.sh):
 #   cmake -S tests/downstream -B B -DCMAKE_PREFIX_PATH=<prefix> && cmake --build B && B/acs_downstream
 # Options:
-#   ACS_DOWNSTREAM_VERSION  the version asked of find_package (default 0.1; run.sh also asks
+#   ACS_DOWNSTREAM_VERSION  the version asked of find_package (default 0.2; run.sh also asks
 #                           for one the package must refuse)
 #   ACS_DOWNSTREAM_IDL      also find the component idl and build acs_downstream_idl
 #   ACS_DOWNSTREAM_HEADERS  all (default): compile every installed header under include/acs
@@ -10,7 +10,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(acs_downstream LANGUAGES CXX)
 
-set(ACS_DOWNSTREAM_VERSION 0.1 CACHE STRING "Version asked of find_package(acs)")
+set(ACS_DOWNSTREAM_VERSION 0.2 CACHE STRING "Version asked of find_package(acs)")
 option(ACS_DOWNSTREAM_IDL "Also use the component idl (acs::idl)" OFF)
 set(ACS_DOWNSTREAM_HEADERS all CACHE STRING "Compile the installed acs headers: all | each | off")
 set_property(CACHE ACS_DOWNSTREAM_HEADERS PROPERTY STRINGS all each off)

@@ -1,4 +1,4 @@
-# libFuzzer harnesses (ACS_BUILD_FUZZ=ON, clang; see tests/fuzz/run.sh and README "Fuzzing").
+# libFuzzer harnesses (ACS_BUILD_FUZZ=ON, clang; see tests/fuzz/run.sh and docs/robustness.md, "Fuzzing").
 # Each harness links libFuzzer's main; the libraries it drives are compiled with
 # -fsanitize=fuzzer-no-link,address,undefined by the top-level CMakeLists.
 set(ACS_FUZZ_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)

@@ -47,7 +47,29 @@ struct Harness {
     clock.t = t;
     bus.set_wall_time_ns(t);
   }
+  // Events: numbered without a gap (what the bus pushed out is counted), each of a known
+  // code at its declared severity, with the mode of a known mode.
+  task::EventMsg events[task::InMemoryBus::kCapacity];
+  std::uint64_t events_seen = 0;
+  std::uint64_t last_event_sequence = 0;
+  void drain_events() {
+    const int n = bus.take_events(events, task::InMemoryBus::kCapacity);
+    for (int i = 0; i < n; ++i) {
+      const task::EventMsg& e = events[i];
+      FUZZ_CHECK(e.sequence > last_event_sequence);
+      last_event_sequence = e.sequence;
+      FUZZ_CHECK(std::strcmp(task::to_string(e.code), "UNKNOWN") != 0);
+      FUZZ_CHECK(e.severity == task::severity_of(e.code));
+      FUZZ_CHECK(e.mode < kModeCount);
+      FUZZ_CHECK(std::isfinite(e.x[0]) && std::isfinite(e.x[1]));
+      ++events_seen;
+    }
+    FUZZ_CHECK(events_seen + bus.event_overflows() == bus.events_written());
+    FUZZ_CHECK(exec.health().events == bus.events_written());
+    FUZZ_CHECK(exec.health().events_dropped == bus.event_overflows());
+  }
   void drain() {
+    drain_events();
     const int n = bus.take_torques(torques, task::InMemoryBus::kCapacity);
     for (int i = 0; i < n; ++i) {
       const task::TorqueCommandMsg& c = torques[i];

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The libFuzzer harnesses (tests/fuzz/README in the top README, "Fuzzing").
+# The libFuzzer harnesses (docs/robustness.md, "Fuzzing").
 # Usage: tests/fuzz/run.sh [SECONDS_PER_HARNESS [HARNESS...]]   (default 60, all five)
 #
 # Installs what is missing (tests/install-deps.sh, then clang-14 via tests/fuzz/install-deps.sh),

@@ -3,7 +3,7 @@
 if(NOT ACS_SANITIZE)
 add_executable(acs_task_probe ${PROJECT_SOURCE_DIR}/src/task/main.cpp alloc_probe.cpp
   ../support/malloc_interposer.cpp)
-target_link_libraries(acs_task_probe PRIVATE acs::task_dds ${CMAKE_DL_LIBS})
+target_link_libraries(acs_task_probe PRIVATE acs::task_dds acs::version ${CMAKE_DL_LIBS})
 # The probe names the calling code in its report: export the executable's symbols.
 set_target_properties(acs_task_probe PROPERTIES ENABLE_EXPORTS ON)
 
@@ -164,3 +164,32 @@ endforeach()
 add_test(NAME AcsTaskCli.DomainAccepted
   COMMAND $<TARGET_FILE:acs_task> --config ${PROJECT_SOURCE_DIR}/config/acs.toml --domain 230 --check-config)
 set_tests_properties(AcsTaskCli.DomainAccepted PROPERTIES LABELS unit)
+
+# acs_ctl against a running acs_task (issue 14 items 5 and 6): commands and their
+# acknowledgements, health and events for a late console, bad input, no task. Domains 70..73.
+acs_add_gtest(test_ctl
+  SOURCES test_ctl.cpp ../support/process.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS integration)
+target_compile_definitions(test_ctl PRIVATE
+  ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  ACS_TASK_EXE="$<TARGET_FILE:acs_task>" ACS_CTL_EXE="$<TARGET_FILE:acs_ctl>")
+add_dependencies(test_ctl acs_task acs_ctl)
+
+# acs_task as a systemd Type=notify service (issue 14 item 3), under a fake service manager:
+# READY, watchdog pings while the loop advances, none while its thread is stopped (ptrace),
+# STOPPING; a watchdog too short for the rate and a malformed NOTIFY_SOCKET stop start-up.
+acs_add_gtest(test_service
+  SOURCES test_service.cpp ../support/process.cpp LABELS integration)
+target_compile_definitions(test_service PRIVATE
+  ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  ACS_TASK_EXE="$<TARGET_FILE:acs_task>")
+add_dependencies(test_service acs_task)
+
+# --version on every program: "<name> <project version>[ (git ...)]", exit 0.
+foreach(_prog IN ITEMS acs_task acs_ctl acs_sim)
+  if(TARGET ${_prog})
+    add_test(NAME Version.${_prog} COMMAND $<TARGET_FILE:${_prog}> --version)
+    set_tests_properties(Version.${_prog} PROPERTIES LABELS unit
+      PASS_REGULAR_EXPRESSION "^${_prog} ${PROJECT_VERSION}( \\(git [^)]+\\))?\n$")
+  endif()
+endforeach()

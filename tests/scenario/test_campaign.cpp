@@ -104,7 +104,7 @@ TEST(Campaign, StabilizationExample1) {
   const fs::path d = temp_dir("example1");
   const Campaign c = campaign("example1.toml", d, kCases);
   ASSERT_NO_FATAL_FAILURE(expect_consistent(c, kCases));
-  // Stated bound (README, "Monte Carlo campaigns"): at least 98.5 % of the cases outside the
+  // Stated bound (docs/campaigns.md): at least 98.5 % of the cases outside the
   // antipodal cone settle by the deadline with the paper's law (no spin damping) under the
   // default ranges (measured: 99.67 % of 300, 98.92 % of 10 000). The misses come from a truth
   // inertia the controller does not know: the spin about q_B that Theorem 1 leaves free, and

@@ -1,4 +1,4 @@
-# DDS Security tests (README "DDS Security"): acs_task, acs_sim and a rogue publisher as real
+# DDS Security tests (docs/security.md): acs_task, acs_sim and a rogue publisher as real
 # processes over Cyclone DDS on 127.0.0.1 with the secure profile. The fixture security_pki
 # makes a fresh test PKI (config/security/make-pki.sh, tests/security/make-rogues.sh) in the
 # build folder before them; no key is ever in the source tree.
@@ -25,7 +25,8 @@ target_compile_options(test_security PRIVATE -Wall -Wextra)
 target_compile_definitions(test_security PRIVATE
   ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   ACS_PKI_DIR="${ACS_PKI_DIR}" ACS_TASK_EXE="$<TARGET_FILE:acs_task>"
-  ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ROGUE_EXE="$<TARGET_FILE:rogue_publisher>")
-add_dependencies(test_security acs_task acs_sim rogue_publisher)
+  ACS_SIM_EXE="$<TARGET_FILE:acs_sim>" ROGUE_EXE="$<TARGET_FILE:rogue_publisher>"
+  ACS_CTL_EXE="$<TARGET_FILE:acs_ctl>")
+add_dependencies(test_security acs_task acs_sim rogue_publisher acs_ctl)
 gtest_discover_tests(test_security PROPERTIES LABELS integration FIXTURES_REQUIRED security_pki
   DISCOVERY_TIMEOUT 60)

@@ -259,8 +259,8 @@ void secure_equals_plain(const std::string& name, const std::string& scenario,
   EXPECT_TRUE(a == b) << "secure telemetry differs from plain";
 }
 
-// Example 1: the same result on the secure bus; the round trips of both are printed (README
-// "DDS Security").
+// Example 1: the same result on the secure bus; the round trips of both are printed
+// (docs/security.md).
 TEST(SecurityLoopback, Example1SecureEqualsPlain) {
   json s[2];
   secure_equals_plain("security_example1", "example1.toml", "acs.toml", "12", "11", s);
@@ -492,6 +492,47 @@ TEST(SecurityStart, SimulatorRefusesMissingExpiredOrWrongFiles) {
     const std::string text = read_file(log.string());
     EXPECT_NE(text.find(c.says), std::string::npos) << c.name << ": " << text;
   }
+}
+
+// acs_ctl on the secure bus (issue 14 item 5): the operator identity's command is taken and
+// acknowledged, its events and health read; a console without the secure profile gets no
+// answer (it cannot even discover the task), and the task's pin counts nothing from it.
+TEST(SecurityCtl, TheOperatorsConsoleIsAnsweredAndAPlainOneIsNot) {
+  const fs::path d = fresh_dir("secure_ctl");
+  const std::string dom = "37";
+  const std::string cfg = kSource + "/config/acs.toml";
+  ChildProcess task;
+  ASSERT_TRUE(task.start({ACS_TASK_EXE, "--config", cfg, "--lockstep", "--domain", dom,
+                          "--security", kPki},
+                         env_for(true), (d / "task.log").string()));
+  auto ctl = [&](const std::vector<std::string>& args, bool secure, const std::string& name) {
+    std::vector<std::string> argv = {ACS_CTL_EXE, "--config", cfg, "--domain", dom, "--timeout", "8"};
+    if (secure) {
+      argv.insert(argv.end(), {"--security", kPki});
+    }
+    argv.insert(argv.end(), args.begin(), args.end());
+    const int code = run_to_end(argv, env_for(secure), d / (name + ".log"), 30.0);
+    return std::make_pair(code, read_file((d / (name + ".log")).string()));
+  };
+  const auto safe = ctl({"mode", "safe"}, true, "safe");
+  EXPECT_EQ(safe.first, 0) << safe.second << read_file((d / "task.log").string());
+  EXPECT_NE(safe.second.find("accepted (counter "), std::string::npos) << safe.second;
+  const auto events = ctl({"events", "--json"}, true, "events");
+  EXPECT_EQ(events.first, 0) << events.second;
+  EXPECT_NE(events.second.find("\"name\":\"COMMAND_ACCEPTED\""), std::string::npos) << events.second;
+  EXPECT_NE(events.second.find("\"name\":\"SAFE_ENTERED\""), std::string::npos) << events.second;
+  const auto health = ctl({"health", "--json"}, true, "health");
+  EXPECT_EQ(health.first, 0) << health.second;
+  EXPECT_NE(health.second.find("\"commands_accepted\":1"), std::string::npos) << health.second;
+  const auto plain = ctl({"--timeout", "2", "mode", "stabilize"}, false, "plain");
+  EXPECT_EQ(plain.first, 3) << plain.second;
+  EXPECT_NE(plain.second.find("no answer"), std::string::npos) << plain.second;
+  ASSERT_TRUE(task.signal(SIGTERM));
+  int code = -1;
+  ASSERT_TRUE(task.wait(10.0, code));
+  EXPECT_EQ(code, 0);
+  const std::string log = read_file((d / "task.log").string());
+  EXPECT_NE(log.find("commands_accepted=1 "), std::string::npos) << log;
 }
 
 }  // namespace

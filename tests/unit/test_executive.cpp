@@ -8,8 +8,13 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <set>
+#include <string>
+#include <vector>
+#include <cstring>
 
 #include "acs/task/convert.hpp"
+#include "acs/task/events.hpp"
 #include "acs/task/executive.hpp"
 #include "acs/task/in_memory_bus.hpp"
 #include "acs/task/sample_gate.hpp"
@@ -641,6 +646,273 @@ TEST(Executive, HealthAnnouncesTheFirstTorqueReaderAtOnce) {
   r.exec->lockstep_cycle();
   ASSERT_TRUE(r.bus->take_health(h));
   EXPECT_EQ(h.torque_readers_matched, 1u);
+}
+
+// ------------------------------------------------------------------------------- events
+// Issue 14 item 6: what the executive reports as events, checked against the counters and
+// the health it also publishes (a second, independent record of the same history).
+
+std::vector<EventMsg> take_events(Rig& r) {
+  std::vector<EventMsg> out;
+  EventMsg buf[InMemoryBus::kCapacity];
+  const int n = r.bus->take_events(buf, InMemoryBus::kCapacity);
+  out.assign(buf, buf + n);
+  return out;
+}
+int count(const std::vector<EventMsg>& ev, EventCode c) {
+  int n = 0;
+  for (const EventMsg& e : ev) {
+    n += e.code == c ? 1 : 0;
+  }
+  return n;
+}
+const EventMsg* find_event(const std::vector<EventMsg>& ev, EventCode c) {
+  for (const EventMsg& e : ev) {
+    if (e.code == c) {
+      return &e;
+    }
+  }
+  return nullptr;
+}
+
+TEST(ExecutiveEvents, ACleanRunReportsTheStreamAndNoLossNorSafe) {
+  Rig r;
+  for (int i = 0; i < 50; ++i) r.good_step();
+  const std::vector<EventMsg> ev = take_events(r);
+  ASSERT_EQ(count(ev, EventCode::kStreamStarted), 1);
+  EXPECT_EQ(find_event(ev, EventCode::kStreamStarted)->a[0], static_cast<std::int64_t>(kSensor));
+  EXPECT_EQ(count(ev, EventCode::kLinkLost), 0);
+  EXPECT_EQ(count(ev, EventCode::kSafeEntered), 0);
+  EXPECT_EQ(count(ev, EventCode::kNoSamplesYet), 0);
+  EXPECT_EQ(r.health().link_losses, 0u);
+  EXPECT_EQ(r.health().startup_timeouts, 0u);
+  // Numbered 1, 2, ... by the bus; the executive counted each.
+  for (std::size_t i = 0; i < ev.size(); ++i) EXPECT_EQ(ev[i].sequence, i + 1);
+  EXPECT_EQ(r.health().events, ev.size());
+  EXPECT_EQ(r.health().events_dropped, 0u);
+}
+
+TEST(ExecutiveEvents, ASlowSimulatorAtStartIsNoLinkLossAndNoSafe) {
+  Rig r;
+  r.advance(3'000'000'000LL);  // three timeouts before the first sample
+  r.exec->lockstep_cycle();
+  r.advance(3'000'000'000LL);
+  r.exec->lockstep_cycle();
+  for (int i = 0; i < 10; ++i) r.good_step();
+  const std::vector<EventMsg> ev = take_events(r);
+  EXPECT_EQ(count(ev, EventCode::kNoSamplesYet), 1);  // once, a notice
+  EXPECT_EQ(severity_of(EventCode::kNoSamplesYet), Severity::kNotice);
+  EXPECT_EQ(count(ev, EventCode::kLinkLost), 0);
+  EXPECT_EQ(count(ev, EventCode::kSafeEntered), 0);
+  EXPECT_EQ(count(ev, EventCode::kSafeExited), 0);
+  EXPECT_EQ(count(ev, EventCode::kStreamStarted), 1);
+  EXPECT_EQ(r.health().link_losses, 0u);
+}
+
+TEST(ExecutiveEvents, LinkLossAndRecoveryCarryTheirCausesAndDurations) {
+  TaskConfig c = config();
+  Rig r(c);
+  for (int i = 0; i < 20; ++i) r.good_step();
+  (void)take_events(r);
+  // 2.5 s of silence: lost once (timeout 1 s), SAFE with cause link-loss.
+  for (int i = 0; i < 25; ++i) {
+    r.advance(kPeriod);
+    r.exec->lockstep_cycle();
+  }
+  std::vector<EventMsg> ev = take_events(r);
+  ASSERT_EQ(count(ev, EventCode::kLinkLost), 1);
+  const EventMsg* lost = find_event(ev, EventCode::kLinkLost);
+  EXPECT_EQ(lost->severity, Severity::kWarning);
+  EXPECT_EQ(lost->a[0], 1);
+  EXPECT_GT(lost->x[0], 1.0);   // silent longer than the timeout
+  EXPECT_LT(lost->x[0], 1.25);  // and detected within two periods of it
+  ASSERT_EQ(count(ev, EventCode::kSafeEntered), 1);
+  const EventMsg* safe = find_event(ev, EventCode::kSafeEntered);
+  EXPECT_EQ(safe->a[0], static_cast<std::int64_t>(EventCause::kLinkLoss));
+  EXPECT_EQ(safe->a[1], static_cast<std::int64_t>(Mode::kStabilize));
+  EXPECT_EQ(safe->mode, static_cast<std::uint8_t>(Mode::kSafe));
+  EXPECT_EQ(r.exec->last_health().mode, static_cast<std::uint8_t>(Mode::kSafe));
+  // Samples again: recovered (outage ~2.6 s), then SAFE left after the recovery steps.
+  for (std::uint32_t i = 0; i < c.controller.valid_steps_to_recover + 2; ++i) r.good_step();
+  ev = take_events(r);
+  ASSERT_EQ(count(ev, EventCode::kLinkRecovered), 1);
+  EXPECT_NEAR(find_event(ev, EventCode::kLinkRecovered)->x[0], 2.6, 0.11);
+  ASSERT_EQ(count(ev, EventCode::kSafeExited), 1);
+  const EventMsg* back = find_event(ev, EventCode::kSafeExited);
+  EXPECT_EQ(back->a[0], static_cast<std::int64_t>(EventCause::kRecovery));
+  EXPECT_EQ(back->a[1], static_cast<std::int64_t>(Mode::kStabilize));
+  EXPECT_EQ(r.health().link_losses, 1u);
+}
+
+TEST(ExecutiveEvents, InvalidInputsLatchSafeWithTheInputFaultCause) {
+  TaskConfig c = config();
+  Rig r(c);
+  for (int i = 0; i < 10; ++i) r.good_step();
+  (void)take_events(r);
+  for (std::uint32_t i = 0; i < c.controller.invalid_steps_to_safe + 1; ++i) {
+    r.advance(kPeriod);
+    r.t_ns += kPeriod;
+    r.push(nan_sample(++r.seq, r.t_ns));
+    r.exec->lockstep_cycle();
+  }
+  const std::vector<EventMsg> ev = take_events(r);
+  ASSERT_EQ(count(ev, EventCode::kSafeEntered), 1);
+  EXPECT_EQ(find_event(ev, EventCode::kSafeEntered)->a[0],
+            static_cast<std::int64_t>(EventCause::kInputFault));
+  EXPECT_EQ(r.exec->controller().counters().safe_entries, 1u);
+}
+
+TEST(ExecutiveEvents, EveryCommandIsAcknowledgedWithItsCounterWriterAndResult) {
+  Rig r;
+  for (int i = 0; i < 5; ++i) r.good_step();
+  (void)take_events(r);
+  r.command(kCommandSafe, kOperator, 1000);
+  r.command(kCommandStabilize, kOperator, 1001);
+  r.command(kCommandStabilize, kOperator, 1001);  // a replay
+  ModeCommandMsg bad;
+  bad.kind = kCommandPointingAxis;
+  bad.counter = 1002;
+  bad.vector = Vec3(0.0, 0.0, 2.0);  // not unit
+  r.bus->push_command(bad, kOperator, r.clock.t);
+  r.exec->lockstep_cycle();
+  const std::vector<EventMsg> ev = take_events(r);
+  std::vector<const EventMsg*> acks;
+  for (const EventMsg& e : ev) {
+    if (e.code == EventCode::kCommandAccepted || e.code == EventCode::kCommandRefused) acks.push_back(&e);
+  }
+  ASSERT_EQ(acks.size(), 4u);
+  EXPECT_EQ(acks[0]->code, EventCode::kCommandAccepted);
+  EXPECT_EQ(acks[0]->a[0], 1000);
+  EXPECT_EQ(acks[0]->a[1], static_cast<std::int64_t>(kOperator));
+  EXPECT_EQ(acks[0]->a[2], kCommandSafe);
+  EXPECT_EQ(acks[0]->mode, static_cast<std::uint8_t>(Mode::kSafe));
+  EXPECT_EQ(acks[1]->code, EventCode::kCommandAccepted);
+  EXPECT_EQ(acks[2]->code, EventCode::kCommandRefused);
+  EXPECT_EQ(acks[2]->a[3], static_cast<std::int64_t>(Status::kRepeatedCommand));
+  EXPECT_EQ(acks[3]->code, EventCode::kCommandRefused);
+  EXPECT_EQ(acks[3]->a[0], 1002);
+  EXPECT_NE(acks[3]->a[3], static_cast<std::int64_t>(Status::kOk));
+  EXPECT_EQ(acks[3]->a[3], r.bus->latest_health().last_command_status);  // the health agrees
+  // The SAFE command's mode changes, with the command as their cause.
+  const EventMsg* in = find_event(ev, EventCode::kSafeEntered);
+  const EventMsg* out = find_event(ev, EventCode::kSafeExited);
+  ASSERT_NE(in, nullptr);
+  ASSERT_NE(out, nullptr);
+  EXPECT_EQ(in->a[0], static_cast<std::int64_t>(EventCause::kCommand));
+  EXPECT_EQ(out->a[0], static_cast<std::int64_t>(EventCause::kCommand));
+  EXPECT_LT(in->sequence, acks[0]->sequence);  // the change, then its acknowledgement
+}
+
+TEST(ExecutiveEvents, AManoeuvreReportsItsPlanAndModeChange) {
+  Rig r;
+  for (int i = 0; i < 5; ++i) r.good_step();
+  (void)take_events(r);
+  ModeCommandMsg m;
+  m.kind = kCommandReorient;
+  m.counter = ++r.counter;
+  m.t1_s = 200.0;
+  m.q_B_t1 = Vec3(0.0, 1.0, 0.0);
+  m.q_B_dot_t1 = Vec3::Zero();
+  r.bus->push_command(m, kOperator, r.clock.t);
+  r.exec->lockstep_cycle();
+  for (int i = 0; i < 3; ++i) r.good_step();
+  const std::vector<EventMsg> ev = take_events(r);
+  ASSERT_EQ(count(ev, EventCode::kModeChanged), 1);
+  const EventMsg* mc = find_event(ev, EventCode::kModeChanged);
+  EXPECT_EQ(mc->a[0], static_cast<std::int64_t>(Mode::kStabilize));
+  EXPECT_EQ(mc->a[1], static_cast<std::int64_t>(Mode::kReorient));
+  EXPECT_EQ(mc->a[2], static_cast<std::int64_t>(EventCause::kCommand));
+  ASSERT_EQ(count(ev, EventCode::kPlanBuilt), 1);
+  const EventMsg* plan = find_event(ev, EventCode::kPlanBuilt);
+  EXPECT_DOUBLE_EQ(plan->x[0], 200.0);
+  EXPECT_EQ(plan->a[0], static_cast<std::int64_t>(r.exec->controller().counters().plans_built));
+  EXPECT_EQ(count(ev, EventCode::kPlanRefused), 0);
+}
+
+TEST(ExecutiveEvents, ACompetingSensorWriterIsReportedOnce) {
+  Rig r;
+  for (int i = 0; i < 5; ++i) r.good_step();
+  for (int i = 0; i < 5; ++i) {
+    r.push(sample(1000 + static_cast<std::uint64_t>(i), 5), kOther);
+    r.good_step();
+  }
+  const std::vector<EventMsg> ev = take_events(r);
+  ASSERT_EQ(count(ev, EventCode::kSensorWriterCompeting), 1);
+  const EventMsg* e = find_event(ev, EventCode::kSensorWriterCompeting);
+  EXPECT_EQ(e->a[0], 2);
+  EXPECT_EQ(e->a[1], static_cast<std::int64_t>(kSensor));
+  EXPECT_GT(r.health().samples_other_writer, 0u);
+}
+
+TEST(ExecutiveEvents, AFloodOfCommandsLosesEventsCountedNeverSilently) {
+  Rig r;
+  r.good_step();
+  (void)take_events(r);
+  const std::uint64_t before = r.health().events;  // taken already
+  // 5 cycles of 16 commands (each acknowledged by an event) without the other side reading:
+  // more than the bus keeps.
+  for (int k = 0; k < 5; ++k) {
+    for (int i = 0; i < 16; ++i) {
+      ModeCommandMsg m;
+      m.kind = kCommandStabilize;
+      m.counter = ++r.counter;
+      r.bus->push_command(m, kOperator, r.clock.t);
+    }
+    r.advance(kPeriod);
+    r.exec->lockstep_cycle();
+  }
+  const std::vector<EventMsg> ev = take_events(r);
+  EXPECT_EQ(ev.size(), InMemoryBus::kCapacity);
+  EXPECT_EQ(r.health().events - before, 80u);  // one acknowledgement per command
+  EXPECT_EQ(r.health().events_dropped, r.health().events - before - InMemoryBus::kCapacity);
+  EXPECT_GT(r.health().events_dropped, 0u);
+  // The newest are kept, numbered without a gap among themselves.
+  for (std::size_t i = 1; i < ev.size(); ++i) EXPECT_EQ(ev[i].sequence, ev[i - 1].sequence + 1);
+  EXPECT_EQ(ev.back().sequence, r.health().events);
+}
+
+TEST(Events, EveryCodeHasANameASeverityAndALine) {
+  const EventCode all[] = {
+#define ACS_EVENT_LIST(name, code, sev, doc) EventCode::name,
+      ACS_TASK_EVENTS(ACS_EVENT_LIST)
+#undef ACS_EVENT_LIST
+  };
+  std::set<std::string> names;
+  for (EventCode c : all) {
+    const std::string n = to_string(c);
+    EXPECT_NE(n, "UNKNOWN");
+    EXPECT_TRUE(names.insert(n).second) << n;
+    EXPECT_NE(std::string(describe(c)), "");
+    EventMsg e;
+    e.code = c;
+    e.severity = severity_of(c);
+    e.t_ns = 12'345'000'000;
+    char line[512];
+    const int len = format_event(e, line, sizeof line);
+    EXPECT_GT(len, 0);
+    EXPECT_LT(len, static_cast<int>(sizeof line));
+    EXPECT_NE(std::string(line).find(n), std::string::npos) << line;
+    EXPECT_NE(std::string(line).find("t=12.345 s"), std::string::npos) << line;
+  }
+  EXPECT_EQ(std::string(to_string(EventCode::kSafeEntered)), "SAFE_ENTERED");
+  EXPECT_EQ(std::string(to_string(EventCode::kLossOfSignal)), "LOSS_OF_SIGNAL");
+  EXPECT_EQ(std::string(to_string(static_cast<EventCode>(999))), "UNKNOWN");
+  // A small buffer is cut, not overrun.
+  EventMsg e;
+  e.code = EventCode::kCommandRefused;
+  char tiny[8];
+  std::memset(tiny, 'x', sizeof tiny);
+  format_event(e, tiny, sizeof tiny);
+  EXPECT_EQ(tiny[7], '\0');
+}
+
+TEST(Events, Fnv1a64MatchesItsPublishedVectors) {
+  // The FNV test suite: "" and "a" and "foobar" for FNV-1a 64.
+  EXPECT_EQ(fnv1a64("", 0), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a64("a", 1), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(fnv1a64("foobar", 6), 0x85944171f73967e8ULL);
+  // Incremental = whole.
+  EXPECT_EQ(fnv1a64("bar", 3, fnv1a64("foo", 3)), fnv1a64("foobar", 6));
 }
 
 #ifndef ACS_NO_ALLOC_COUNT

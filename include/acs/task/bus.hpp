@@ -14,6 +14,7 @@
 
 #include <cstdint>
 
+#include "acs/task/events.hpp"
 #include "acs/task/health.hpp"
 #include "acs/types.hpp"
 
@@ -128,6 +129,10 @@ class Bus {
   virtual bool write_torque(const TorqueCommandMsg& cmd) noexcept = 0;
   // Hands a health snapshot over; the implementation must not block the control thread.
   virtual bool write_health(const ControllerHealthMsg& h) noexcept = 0;
+  // Hands an event over (numbered by the bus: e.sequence is ignored); false if it was lost
+  // (a full queue). Must not block the control thread; may be called from another thread
+  // (the service watchdog), so an implementation that queues is thread-safe.
+  virtual bool write_event(const EventMsg& e) noexcept = 0;
   // Blocks until a sample or a command is there, or timeout_ns passes; true if data is there.
   virtual bool wait_for_data(std::int64_t timeout_ns) noexcept = 0;
   // Whether the writer is still matched and alive (the executive asks only when another

@@ -104,6 +104,8 @@ class DdsBus final : public Bus {
   int take_commands(ReceivedCommand* out, std::uint32_t max) noexcept override;
   bool write_torque(const TorqueCommandMsg& cmd) noexcept override;
   bool write_health(const ControllerHealthMsg& h) noexcept override;
+  // Queued to the telemetry thread (thread-safe), which publishes it and logs it on stderr.
+  bool write_event(const EventMsg& e) noexcept override;
   bool wait_for_data(std::int64_t timeout_ns) noexcept override;
   bool writer_alive(WriterId w) noexcept override;
   std::int64_t wall_time_ns() noexcept override;
@@ -112,6 +114,8 @@ class DdsBus final : public Bus {
   std::uint32_t torque_readers_matched() noexcept override;
 
   const OutputThread& output() const noexcept { return output_; }
+  const HealthPublisher& telemetry() const noexcept { return health_pub_; }
+  void set_log_events(bool on) noexcept { health_pub_.set_log_events(on); }
 
  private:
   DdsIo* io_ = nullptr;

@@ -3,8 +3,12 @@
 //                           ControllerHealth;
 //   kPlant (the simulator's bridge, or an actuator driver): the reverse (ModeCommand only
 //                           on the plain bus: on the secure bus the operator sends them);
-//   kOperator (a ground-command gateway, or the simulator's second participant on the secure
-//                           bus): writes ModeCommand, reads ControllerHealth.
+//   kOperator (a ground-command gateway, acs_ctl, or the simulator's second participant on
+//                           the secure bus): writes ModeCommand, reads ControllerHealth and
+//                           Event.
+// The controller also writes Event (acs/task/events.hpp). ControllerHealth and Event are
+// TRANSIENT_LOCAL (health: the newest one; events: the newest kEventHistory), so a reader
+// that joins late gets them at once.
 // Everything is created in open(); takes go into caller-provided fixed storage, so the
 // control loop allocates nothing of its own. QoS is explicit on both sides and identical,
 // so every offer matches its request (deadline offered <= requested, never 0).
@@ -17,7 +21,7 @@
 // Cyclone's free lists (docs/allocations.md). It also leaves a pending writer-pin verdict to
 // resolve_pins() (pins_pending() says when), which may allocate.
 //
-// Secure profile (a SecurityProfile given to open(); README "DDS Security"): the participant
+// Secure profile (a SecurityProfile given to open(); docs/security.md): the participant
 // gets the dds.sec.* QoS properties of its identity, and open() checks that Cyclone really
 // runs with it (the participant's GUID prefix must be the one derived from its certificate).
 // With a writer pin, the role's command input (plant: TorqueCommand; controller:
@@ -56,6 +60,7 @@ class DdsIo {
   enum class Role : std::uint8_t { kController, kPlant, kOperator };
   static constexpr std::uint32_t kMaxTake = 16;
   static constexpr std::uint32_t kMaxPinnedWriters = 32;
+  static constexpr std::uint32_t kEventHistory = 32;  // events a late joiner gets
 
   DdsIo() = default;
   DdsIo(const DdsIo&) = delete;
@@ -101,11 +106,14 @@ class DdsIo {
                          Refs* refs = nullptr) noexcept;
   bool write_torque(const acs_msg_TorqueCommand& cmd) noexcept;
   bool write_health(const acs_msg_ControllerHealth& h) noexcept;
+  bool write_event(const acs_msg_Event& e) noexcept;
 
   // Plant side (take_health and write_mode_command also for the operator).
   int take_torques(acs_msg_TorqueCommand* out, std::uint32_t max, TakeInfo* info = nullptr) noexcept;
   int take_health(acs_msg_ControllerHealth* out, std::uint32_t max,
                   TakeInfo* info = nullptr) noexcept;
+  // Operator side: the task's events, oldest first.
+  int take_events(acs_msg_Event* out, std::uint32_t max, TakeInfo* info = nullptr) noexcept;
   // Whether `writer` (a TakeInfo::writer) is still matched with our reader of that topic
   // (at most kMaxMatched writers are listed; no allocation).
   bool writer_matched(WriterKind kind, std::uint64_t writer) noexcept;
@@ -200,6 +208,7 @@ class DdsIo {
   dds_entity_t torque_reader_ = 0, torque_writer_ = 0;
   dds_entity_t mode_reader_ = 0, mode_writer_ = 0;
   dds_entity_t health_reader_ = 0, health_writer_ = 0;
+  dds_entity_t event_reader_ = 0, event_writer_ = 0;
   dds_entity_t waitset_ = 0;
   dds_entity_t primary_condition_ = 0;
   dds_entity_t command_condition_ = 0;

@@ -38,6 +38,7 @@
 #include "acs/controller.hpp"
 #include "acs/task/bus.hpp"
 #include "acs/task/config.hpp"
+#include "acs/task/events.hpp"
 #include "acs/task/health.hpp"
 #include "acs/task/lateness_histogram.hpp"
 #include "acs/task/sample_gate.hpp"
@@ -71,6 +72,16 @@ class Executive {
   void publish_zero_torque() noexcept;
   // Publishes the health snapshot now (the executive also does so on its own schedule).
   void publish_health() noexcept;
+  // Emits an event with the executive's time and mode (acs/task/events.hpp): the task's
+  // start and stop, the configuration loaded. Control thread (or before / after the loop).
+  void announce(EventCode code, std::int64_t a0 = 0, std::int64_t a1 = 0, std::int64_t a2 = 0,
+                double x0 = 0.0, double x1 = 0.0) noexcept;
+  // The mode the health reports (SAFE while the link is lost).
+  Mode reported_mode() const noexcept;
+  // Passes of the control loop so far (run_realtime / run_lockstep; each tick or wait). Read
+  // by the service watchdog on another thread: it pings systemd only while this advances.
+  std::uint64_t loop_passes() const noexcept { return loop_passes_.load(std::memory_order_relaxed); }
+  const std::atomic<std::uint64_t>& loop_pass_counter() const noexcept { return loop_passes_; }
 
   const TaskHealth& health() const noexcept { return health_; }
   const ControllerHealthMsg& last_health() const noexcept { return health_msg_; }
@@ -98,6 +109,14 @@ class Executive {
   // change (a simulator waits for one showing its reader before its first sample).
   void watch_peers() noexcept;
   void count_refusal(SampleVerdict v) noexcept;
+  // Events: compares what the health would report with what was last reported as events and
+  // emits the differences (mode, plans, pass phase, visibility, sensor writers); `context` is
+  // the cause of a mode change that the controller's counters do not explain.
+  void observe(EventCause context) noexcept;
+  void emit(EventCode code, const std::int64_t (&a)[4], const double (&x)[2]) noexcept;
+  void note_loop_pass() noexcept {
+    loop_passes_.store(loop_passes_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
 
   TaskConfig cfg_{};
   Bus* bus_ = nullptr;
@@ -131,6 +150,18 @@ class Executive {
   bool lost_announced_ = false;
   std::uint32_t torque_readers_ = 0;  // as in the last health
   std::uint32_t sample_writers_ = 0;  // as in the last health
+  std::atomic<std::uint64_t> loop_passes_{0};
+  // What the events have reported so far (observe()).
+  struct Reported {
+    Mode mode = Mode::kStandby;
+    PassPhase phase = PassPhase::kTrack;
+    bool visibility_known = false;
+    bool visible = false;
+    std::uint64_t plans_built = 0, plans_repaired = 0, plans_refused = 0;
+    std::uint64_t safe_entries = 0, recoveries = 0;
+    std::uint64_t writers_seen = 0, switches = 0, restarts = 0, resyncs = 0;
+  };
+  Reported reported_{};
 };
 
 // Allocation probe (weak no-op defaults in executive.cpp; tests/integration provides real ones).

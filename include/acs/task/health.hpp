@@ -36,7 +36,9 @@
   X(torques_published, std::uint64_t, "torque commands written")                               \
   X(publish_errors, std::uint64_t, "bus writes that failed")                                   \
   X(link_losses, std::uint64_t, "sample timeouts after samples had arrived (-> SAFE)")         \
-  X(startup_timeouts, std::uint64_t, "no valid sample within the timeout since start")
+  X(startup_timeouts, std::uint64_t, "no valid sample within the timeout since start")        \
+  X(events, std::uint64_t, "events handed to the bus (acs/task/events.hpp)")                  \
+  X(events_dropped, std::uint64_t, "events the bus could not take (a full queue): lost")
 
 namespace acs::task {
 

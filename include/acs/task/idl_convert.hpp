@@ -17,5 +17,7 @@ acs_msg_ModeCommand to_idl(const ModeCommandMsg& c) noexcept;
 ModeCommandMsg from_idl(const acs_msg_ModeCommand& c) noexcept;
 acs_msg_ControllerHealth to_idl(const ControllerHealthMsg& h) noexcept;
 ControllerHealthMsg from_idl(const acs_msg_ControllerHealth& h) noexcept;
+acs_msg_Event to_idl(const EventMsg& e) noexcept;
+EventMsg from_idl(const acs_msg_Event& e) noexcept;
 
 }  // namespace acs::task

@@ -63,6 +63,11 @@ class InMemoryBus final : public Bus {
   bool take_health(ControllerHealthMsg& out) noexcept;
   const ControllerHealthMsg& latest_health() const noexcept { return health_; }
   std::uint64_t health_written() const noexcept { return health_written_; }
+  // Events written by the executive, oldest first (numbered 1, 2, ... by this bus; the
+  // newest kCapacity are kept, the oldest unread pushed out and counted in event_overflows()).
+  int take_events(EventMsg* out, std::uint32_t max) noexcept;
+  std::uint64_t events_written() const noexcept { return event_sequence_; }
+  std::uint64_t event_overflows() const noexcept { return event_overflows_; }
   std::uint64_t overflows() const noexcept { return overflows_; }
   std::uint32_t pending_samples() const noexcept { return samples_.size(); }
   void set_write_failures(bool fail) noexcept { fail_writes_ = fail; }
@@ -75,6 +80,8 @@ class InMemoryBus final : public Bus {
   int take_commands(ReceivedCommand* out, std::uint32_t max) noexcept override;
   bool write_torque(const TorqueCommandMsg& cmd) noexcept override;
   bool write_health(const ControllerHealthMsg& h) noexcept override;
+  // Single-threaded, as the rest of this bus (the in-process runs have no watchdog thread).
+  bool write_event(const EventMsg& e) noexcept override;
   bool wait_for_data(std::int64_t timeout_ns) noexcept override;
   bool writer_alive(WriterId w) noexcept override;
   std::int64_t wall_time_ns() noexcept override { return wall_ns_; }
@@ -92,6 +99,9 @@ class InMemoryBus final : public Bus {
   FixedQueue<ReceivedSample, kCapacity> samples_{};
   FixedQueue<ReceivedCommand, kCapacity> commands_{};
   FixedQueue<TorqueCommandMsg, kCapacity> torques_{};
+  FixedQueue<EventMsg, kCapacity> events_{};
+  std::uint64_t event_sequence_ = 0;
+  std::uint64_t event_overflows_ = 0;
   ControllerHealthMsg health_{};
   bool health_new_ = false;
   std::uint64_t health_written_ = 0;

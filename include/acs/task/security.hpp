@@ -1,4 +1,4 @@
-// The DDS Security profile of the ACS bus (README.md, "DDS Security"), checked before any
+// The DDS Security profile of the ACS bus (docs/security.md), checked before any
 // DDS entity exists. Init-time only: OpenSSL allocates; nothing here runs in a control loop.
 //
 // A PKI folder (config/security/make-pki.sh DIR) holds

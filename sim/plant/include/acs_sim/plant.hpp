@@ -5,7 +5,7 @@
 // core: it is written with Eigen directly and shares no formulas with src/core, so the core's
 // tests can compare against it.
 //
-// Conventions (the paper's, as corrected; README "Conventions"):
+// Conventions (the paper's, as corrected; docs/controller.md):
 //  - Quaternion Λ = λ0 + λ, scalar first, Hamilton product ∘ (Eigen::Quaternion<double>).
 //  - Λ_IB is the transition quaternion from the inertial frame I to the body frame B. Vector
 //    components map as v_B = Λ̃_IB ∘ v_I ∘ Λ_IB, i.e. with Eigen `lambda_IB.conjugate() * v_I`
