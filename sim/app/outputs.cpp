@@ -210,6 +210,7 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
         {"mode", d.lockstep ? "lockstep" : "realtime"},
         {"domain_id", d.domain_id},
         {"samples_sent", d.samples_sent},
+        {"sample_write_failures", d.sample_write_failures},
         {"replies", d.replies},
         {"reply_timeouts", d.reply_timeouts},
         {"unmatched_replies", d.unmatched_replies},

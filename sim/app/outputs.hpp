@@ -58,6 +58,7 @@ struct DdsInfo {
   bool lockstep = true;
   std::uint32_t domain_id = 0;
   std::uint64_t samples_sent = 0;
+  std::uint64_t sample_write_failures = 0;  // refused by dds_write: not sent (the task counts them missing)
   std::uint64_t replies = 0;
   std::uint64_t reply_timeouts = 0;
   std::uint64_t unmatched_replies = 0;

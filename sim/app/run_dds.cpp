@@ -41,6 +41,7 @@ const char* command_kind_name(std::uint8_t k) {
 // What the port measured and the task's last health, for summary.json and the printout.
 void fill_dds_info(const DdsPortStats& st, double wall_s, DdsInfo& d) {
   d.samples_sent = st.samples_sent;
+  d.sample_write_failures = st.sample_write_failures;
   d.replies = st.replies;
   d.reply_timeouts = st.reply_timeouts;
   d.unmatched_replies = st.unmatched_replies;

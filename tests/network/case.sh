@@ -6,6 +6,8 @@
 #
 #   case.sh CASE --task EXE --sim EXE --tap EXE [--python PY] [--out DIR] [--config FILE]
 #           [--loss-pct P] [--fault-s S] [--fault-at S] [--rate RATE]
+#           [--task-aarch64 EXE] [--ctl EXE] [--sim-args-second "ARGS"] [--needle TEXT]
+#           [--second-plain] [--plain-ctl-security] [--pin-wrong-actuator] [--leak-probe]
 #
 #   CASE      one of the names in case_setup below (tests/network/CMakeLists.txt lists them)
 #   --config  the controller configuration (default config/acs.toml); the scenario is Example 1
@@ -15,7 +17,18 @@
 #   --loss-pct, --fault-s, --fault-at, --rate  change the case's loss, fault length, fault
 #             start (s after the first sample) or tbf rate (what-if
 #             runs, e.g. to see a check fail); the checks use the values given
-# Exit: 0 passed, 1 failed, 77 skipped (no network namespaces here; ctest SKIP_RETURN_CODE).
+#   --task-aarch64  cross_lockstep_unicast: the aarch64 acs_task, run under qemu-aarch64 in
+#             board (default build/aarch64/src/task/acs_task; missing: the case is skipped, 77)
+#   --ctl     secure_link: acs_ctl, the operator console (default: next to --task, src/ctl)
+#   what-if (to see the checks of the two cases above fail): --sim-args-second adds acs_sim
+#             options to the second of the two compared runs (e.g. "--duration 1400");
+#             --needle the plaintext sought in the captures (default acs_SensorSample);
+#             --second-plain makes secure_link's secure run a plain one; --plain-ctl-security
+#             gives the "plain" console --security; --pin-wrong-actuator gives the secure task
+#             a PKI folder whose actuator/cert.pem is the operator's; --leak-probe sends one
+#             UDP datagram from ground to 198.51.100.7 (outside the bed) during the run
+# Exit: 0 passed, 1 failed, 77 skipped (no network namespaces here, or for
+# cross_lockstep_unicast no aarch64 acs_task or no qemu-aarch64; ctest SKIP_RETURN_CODE).
 # Isolation: the namespaces, the veth and the discovery tag are unique to the run, the DDS
 # domain is the case's own; everything is removed on exit, also on failure or SIGINT/SIGTERM.
 set -uo pipefail
@@ -24,13 +37,15 @@ root=$(cd "$here/../.." && pwd)
 # shellcheck source=netbed.sh
 source "$here/netbed.sh"
 
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" >&2; exit 2; }
+usage() { sed -n '2,34p' "${BASH_SOURCE[0]}" >&2; exit 2; }
 [ $# -ge 1 ] || usage
 case_name=$1
 shift
 task_exe="" sim_exe="" tap_exe="" python=/usr/bin/python3 out_root=$root/build/network-cases
 config=$root/config/acs.toml
 ov_loss="" ov_fault_s="" ov_fault_at="" ov_rate=""
+task_a64=$root/build/aarch64/src/task/acs_task ctl_exe="" sim_args_second="" needle=acs_SensorSample
+second_plain=0 plain_ctl_security=0 pin_wrong_actuator=0 leak_probe=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --task) task_exe=$2; shift 2 ;;
@@ -43,6 +58,14 @@ while [ $# -gt 0 ]; do
     --fault-s) ov_fault_s=$2; shift 2 ;;
     --fault-at) ov_fault_at=$2; shift 2 ;;
     --rate) ov_rate=$2; shift 2 ;;
+    --task-aarch64) task_a64=$2; shift 2 ;;
+    --ctl) ctl_exe=$2; shift 2 ;;
+    --sim-args-second) sim_args_second=$2; shift 2 ;;
+    --needle) needle=$2; shift 2 ;;
+    --second-plain) second_plain=1; shift ;;
+    --plain-ctl-security) plain_ctl_security=1; shift ;;
+    --pin-wrong-actuator) pin_wrong_actuator=1; shift ;;
+    --leak-probe) leak_probe=1; shift ;;
     *) usage ;;
   esac
 done
@@ -51,7 +74,8 @@ done
 [ -x "$python" ] || python=$(command -v python3 || true)
 
 # ---- the cases ---------------------------------------------------------------------------
-# kind: realtime | rtt | lockstep_loss | netem.  profile: unicast | multicast (board XML).
+# kind: realtime | rtt | lockstep_loss | netem | cross | secure.  profile: unicast | multicast
+# (board XML).
 # realtime: acs_task on its own 10 Hz clock, acs_sim --controller dds-realtime (wall clock);
 # times in seconds after the simulator's first sample (the ground tap's ready file).
 kind=realtime profile=unicast duration=20 domain=0
@@ -71,6 +95,8 @@ case_setup() {
     rate_limit_torques) fault=rate; fault_side=board; rate=12kbit; fault_s=10; duration=25; domain=211 ;;
     iface_restart_board) fault=ifrestart; fault_side=board; profile=multicast; fault_s=2; duration=20; domain=212 ;;
     delay_jitter_netem) kind=netem; domain=213 ;;
+    cross_lockstep_unicast) kind=cross; duration=""; domain=214 ;;
+    secure_link) kind=secure; duration=""; domain=215 ;;
     *) echo "case.sh: unknown case '$case_name'" >&2; exit 2 ;;
   esac
 }
@@ -104,6 +130,38 @@ if [ -z "$python" ]; then
   result failed "python3 missing"
   exit 1
 fi
+if [ "$kind" = cross ]; then
+  # The aarch64 acs_task (the aarch64 preset) and the emulator: without them the case cannot
+  # run here; a skip that says so, never a pass (tests/cross/run.sh runs it after its build).
+  why=""
+  if [ ! -x "$task_a64" ]; then
+    why="no aarch64 acs_task at $task_a64 (cmake --preset aarch64 && cmake --build --preset aarch64, or tests/cross/run.sh)"
+  elif ! readelf -h "$task_a64" 2>/dev/null | grep -q 'Machine: *AArch64'; then
+    why="$task_a64 is not an aarch64 program"
+  elif ! qemu=$(command -v qemu-aarch64); then
+    why="qemu-aarch64 not found (toolchains/setup.sh)"
+  fi
+  if [ -n "$why" ]; then
+    echo "skipped: $why"
+    result skipped "$why"
+    exit 77
+  fi
+  # The emulator's prefix: the rule of toolchains/aarch64-linux-gnu.cmake and tests/cross/loopback.sh.
+  if [ -e /lib/ld-linux-aarch64.so.1 ]; then qemu_prefix=/; else qemu_prefix=/usr/aarch64-linux-gnu; fi
+fi
+if [ "$kind" = secure ]; then
+  [ -n "$ctl_exe" ] || ctl_exe=$(cd "$(dirname "$task_exe")/../ctl" 2>/dev/null && pwd)/acs_ctl
+  if [ ! -x "$ctl_exe" ]; then
+    echo "FAILED: no acs_ctl (--ctl EXE; built with acs_task, src/ctl)" >&2
+    result failed "acs_ctl missing"
+    exit 1
+  fi
+  if ! command -v openssl >/dev/null 2>&1; then
+    echo "FAILED: no openssl for the test PKI (config/security/make-pki.sh): apt-get install openssl" >&2
+    result failed "openssl missing"
+    exit 1
+  fi
+fi
 
 # ---- processes and clean-up ----------------------------------------------------------------
 declare -A pids=()
@@ -130,10 +188,22 @@ note() { echo "$*" >>"$dir/notes"; }
 
 xml() { echo "$root/config/cyclonedds-board-$1.xml"; }
 # The DDS environment of one side: the board XML with this side's interface and peer, the tag.
+# PROFILE "secure": the unicast board XML plus tests/network/cyclonedds-board-security.xml (the
+# plugins; files from ACS_SECURITY_DIR=$pki and ACS_IDENTITY: the side's own identity, or
+# $identity when set).
+pki="" identity=""
 side_env() {  # SIDE PROFILE
   local side=$1 peer
   if [ "$side" = board ]; then peer=$NB_ADDR_GROUND; else peer=$NB_ADDR_BOARD; fi
-  echo "CYCLONEDDS_URI=file://$(xml "$2"),<Discovery><Tag>$tag</Tag></Discovery>"
+  if [ "$2" = secure ]; then
+    echo "CYCLONEDDS_URI=file://$(xml unicast),file://$here/cyclonedds-board-security.xml,<Discovery><Tag>$tag</Tag></Discovery>"
+    echo "ACS_SECURITY_DIR=$pki"
+    if [ -n "$identity" ]; then echo "ACS_IDENTITY=$identity"
+    elif [ "$side" = board ]; then echo "ACS_IDENTITY=controller"
+    else echo "ACS_IDENTITY=actuator"; fi
+  else
+    echo "CYCLONEDDS_URI=file://$(xml "$2"),<Discovery><Tag>$tag</Tag></Discovery>"
+  fi
   echo "ACS_DDS_INTERFACE=$(nb_if "$side")"
   echo "ACS_DDS_SELF=$(nb_addr "$side")"
   echo "ACS_DDS_PEER=$peer"
@@ -187,18 +257,46 @@ counters() {  # LABEL: the link's counters now, one line per side
 }
 
 # ---- lockstep runs (round trips) -------------------------------------------------------------
-# lockstep_run NAME PROFILE STEPS_S: acs_task --lockstep in board, acs_sim dds-lockstep in
-# ground (loopback: both in board on its 127.0.0.1); outputs in DIR/NAME.
+# lockstep_run NAME PROFILE STEPS_S [OPTION...]: acs_task --lockstep in board, acs_sim
+# dds-lockstep in ground (loopback: both in board on its 127.0.0.1); outputs in DIR/NAME.
+# STEPS_S "": the scenario's own duration. OPTIONs go to both programs (--security DIR).
+# Set by the caller (cross, secure; the other cases leave them alone): task_cmd (the task's
+# command, default acs_task; e.g. qemu-aarch64 -L / acs_task), task_args (options for the
+# task only), sim_args (for acs_sim only), ls_hook (a function run after the simulator ended,
+# with the task still running: the consoles).
+task_cmd=() task_args=() sim_args=() ls_hook=""
 lockstep_run() {
   local name=$1 prof=$2 dur=$3 tside=board sside=ground rc_sim rc_task
+  shift 3
   [ "$prof" = loopback ] && sside=board
   mkdir -p "$dir/$name"
-  start task_$name "$tside" "$prof" "$dir/$name/task.log" "$task_exe" --config "$config" --domain "$domain" --lockstep
+  local cmd=("${task_cmd[@]}")
+  [ ${#cmd[@]} -gt 0 ] || cmd=("$task_exe")
+  start task_$name "$tside" "$prof" "$dir/$name/task.log" "${cmd[@]}" --config "$config" --domain "$domain" \
+    --lockstep "${task_args[@]}" "$@"
+  [ "$kind" = cross ] || [ "$kind" = secure ] && proc_note task_$name
   start sim_$name "$sside" "$prof" "$dir/$name/sim.log" "$sim_exe" --scenario "$scenario" \
-    --controller dds-lockstep --domain "$domain" --duration "$dur" --out "$dir/$name/out" --no-plots --quiet
+    --controller dds-lockstep --domain "$domain" ${dur:+--duration "$dur"} --out "$dir/$name/out" \
+    --no-plots --quiet "${sim_args[@]}" "$@"
   finish sim_$name 240; rc_sim=$RC
+  if [ -n "$ls_hook" ]; then "$ls_hook" "$name"; fi
   stop task_$name; rc_task=$RC
   echo "$name sim_exit $rc_sim task_exit $rc_task" >>"$dir/exits"
+}
+# proc_note NAME: where NAME runs and what it is, from /proc (DIR/procs: name, namespace,
+# executable, the ELF machine of the acs_task it runs): the checks see that the aarch64 task
+# was qemu-aarch64 in board.
+proc_note() {
+  local pid=${pids[$1]} exe ns prog="" machine
+  pause 0.3
+  exe=$(readlink "/proc/$pid/exe" 2>/dev/null || echo gone)
+  ns=$(ip netns identify "$pid" 2>/dev/null || echo unknown)
+  for a in $(tr '\0' ' ' <"/proc/$pid/cmdline" 2>/dev/null); do
+    case "$a" in */acs_task) prog=$a ;; esac
+  done
+  [ -n "$prog" ] || prog=$exe
+  machine=$(readelf -h "$prog" 2>/dev/null | sed -n 's/^ *Machine: *//p' | tr ' ' '_')
+  echo "$1 netns ${ns:-unknown} exe $exe program $prog machine ${machine:-unknown}" >>"$dir/procs"
 }
 
 run_rtt() {
@@ -244,6 +342,111 @@ run_netem() {
   event delay_on
   lockstep_run delayed unicast 20
   event delay_off
+  counters after
+}
+
+# ---- the board build and the secure profile on the link (issue 15 item 5) --------------------
+# leak: the what-if of the traffic guard (--leak-probe): a default route in ground and one UDP
+# datagram to an address outside the bed; the guard must count it (escaped) and drop it.
+leak() {
+  [ "$leak_probe" = 1 ] || return 0
+  nb_exec ground ip route add default dev "$NB_IF_GROUND" 2>/dev/null || true
+  nb_exec ground "$python" -c 'import socket; socket.socket(socket.AF_INET, socket.SOCK_DGRAM).sendto(b"leak", ("198.51.100.7", 9))' \
+    2>>"$dir/notes" || true
+  note "leak probe: one datagram from ground to 198.51.100.7"
+}
+
+run_cross() {
+  # Example 1 in lockstep (the scenario's 1500 s, 15 001 round trips) over the veth with the
+  # unicast board XML: first the aarch64 acs_task under qemu-aarch64 in board, then the native
+  # one, both against the host acs_sim in ground (tests/cross/loopback.sh, on the link).
+  note "aarch64 acs_task $task_a64 under $qemu -L $qemu_prefix; native $task_exe"
+  counters before
+  task_cmd=("$qemu" -L "$qemu_prefix" "$task_a64")
+  sim_args=(--reply-timeout 10 --connect-timeout 60)   # the emulated task starts slower
+  lockstep_run aarch64 unicast "$duration"
+  counters aarch64_done
+  task_cmd=()
+  read -r -a sim_args <<<"--reply-timeout 10 --connect-timeout 60 $sim_args_second"
+  leak
+  lockstep_run native unicast "$duration"
+  counters after
+}
+
+# capture_start NAME / capture_stop NAME: udp_capture.py on the ground's veth (both directions)
+# into DIR/NAME.json, from before the programs start until the simulator ended.
+capture_start() {
+  rm -f "$dir/$1.ready"
+  start "$1" ground unicast "$dir/$1.log" "$python" "$here/udp_capture.py" --iface "$NB_IF_GROUND" \
+    --out "$dir/$1.json" --needle "$needle" --needle "acs::msg::SensorSample" --pcap "$dir/$1.pcap" \
+    --ready-file "$dir/$1.ready" --max-s 300
+  local n=0
+  while [ ! -e "$dir/$1.ready" ] && [ $n -lt 100 ]; do pause 0.1; n=$((n + 1)); done
+}
+# console NAME PROFILE [OPTION...]: acs_ctl ... health in ground, its exit code into DIR/exits.
+console() {
+  local name=$1 prof=$2 rc
+  shift 2
+  local env_list=()
+  mapfile -t env_list < <(side_env ground "$prof")
+  timeout -k 5 60 ip netns exec "$NB_GROUND" env "${env_list[@]}" "$ctl_exe" --config "$config" \
+    --domain "$domain" "$@" health >"$dir/$name.log" 2>&1
+  rc=$?
+  echo "$name exit $rc" >>"$dir/exits"
+  echo "$name: acs_ctl $* health -> exit $rc" >>"$dir/notes"
+}
+plain_hook() {  # after the plain run: the capture ends; the plain console on the plain bus (control)
+  stop cap_plain
+  console ctl_plain_bus unicast --timeout 10
+}
+secure_hook() {  # after the secure run: the capture ends; the consoles against the secure task
+  stop cap_secure
+  local plain_opts=(--timeout 5)
+  [ "$plain_ctl_security" = 1 ] && plain_opts+=(--security "$pki")
+  console ctl_plain unicast "${plain_opts[@]}"                 # must get no answer (3)
+  identity=operator
+  console ctl_secure secure --timeout 20 --security "$pki"     # the operator identity: 0
+  console ctl_secure_xml secure --timeout 20                   # the secure XML alone: 0
+  identity=""
+}
+
+run_secure() {
+  # A fresh test PKI in the case's own directory; Example 1 in lockstep over the veth, plain
+  # (unicast board XML) and secure (the same plus cyclonedds-board-security.xml, every program
+  # --security), each with a capture on the veth; the consoles after each run.
+  pki=$dir/pki
+  if ! "$root/config/security/make-pki.sh" "$pki" >"$dir/pki.log" 2>&1; then
+    echo "FAILED: make-pki.sh (pki.log)" >&2
+    return 1
+  fi
+  local task_pki=$pki
+  if [ "$pin_wrong_actuator" = 1 ]; then
+    # what-if: the task pins the operator's certificate as the actuator's
+    task_pki=$dir/pki-wrong-pin
+    cp -a "$pki" "$task_pki"
+    cp "$pki/operator/cert.pem" "$task_pki/actuator/cert.pem"
+    note "pin what-if: the task's $task_pki/actuator/cert.pem is the operator's certificate"
+  fi
+  counters before
+  capture_start cap_plain
+  ls_hook=plain_hook
+  lockstep_run plain unicast "$duration"
+  counters plain_done
+  capture_start cap_secure
+  ls_hook=secure_hook
+  read -r -a sim_args <<<"$sim_args_second"
+  leak
+  if [ "$second_plain" = 1 ]; then
+    note "what-if: the secure run without security"
+    lockstep_run secure unicast "$duration"
+  else
+    task_args=(--security "$task_pki")
+    sim_args+=(--security "$pki")
+    lockstep_run secure secure "$duration"
+    task_args=()
+  fi
+  ls_hook=""
+  sim_args=()
   counters after
 }
 
@@ -363,6 +566,8 @@ attempt() {
     rtt) run_rtt ;;
     lockstep_loss) run_lockstep_loss ;;
     netem) run_netem ;;
+    cross) run_cross ;;
+    secure) run_secure || { cleanup; result failed "test PKI not made"; return 1; } ;;
     realtime) run_realtime ;;
   esac
   wall=$(awk -v a="$t_case" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.1f", b - a }')
@@ -375,7 +580,8 @@ attempt() {
   fi
   "$python" "$here/check.py" --case "$case_name" --kind "$kind" --dir "$dir" --config "$config" \
     --fault "$fault" --fault-side "$fault_side" --loss-pct "$loss_pct" --fault-s "$fault_s" \
-    --duration "$duration" --wall-s "$wall" --attempt "$n" ${rate:+--rate "$rate"}
+    --duration "${duration:-0}" --wall-s "$wall" --attempt "$n" ${rate:+--rate "$rate"} \
+    --needle "$needle" ${pki:+--pki "$pki"}
 }
 
 attempt 1

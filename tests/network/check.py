@@ -493,11 +493,17 @@ def check_realtime(v, a, cfg):
 
 
 # ---- lockstep ----------------------------------------------------------------------------------
-def lockstep_part(v, a, name, steps_expected=None):
+def lockstep_part(v, a, name, steps_expected=None, health_at_end=False):
+    """health_at_end: the task's counters as its last health reached the simulator at the end
+    of the run (summary.json dds.task) instead of its exit line: the task went on running after
+    the run (secure_link's consoles) and rightly counted the end of the samples a link loss."""
     d = os.path.join(a.dir, name)
     ex = read_exits(a.dir)
     task, _ = task_line(os.path.join(d, "task.log"))
     s = summary(os.path.join(d, "out"))
+    if health_at_end:
+        v.fig(f"{name}_task_exit_line_link_losses", task.get("link_losses"))
+        task = s.get("dds", {}).get("task", {}) if s else {}
     if not v.expect(ex.get(f"{name}.sim_exit") == 0 and ex.get(f"{name}.task_exit") == 0 and s,
                     f"{name}: processes exit 0 (acs_sim {ex.get(name + '.sim_exit')}, acs_task "
                     f"{ex.get(name + '.task_exit')})"):
@@ -511,7 +517,7 @@ def lockstep_part(v, a, name, steps_expected=None):
              and task.get("samples_out_of_order") == 0 and task.get("link_losses") == 0,
              f"{name}: the task received {task.get('samples_received')} of {dd['samples_sent']}, "
              f"missing {task.get('samples_missing')}, out of order {task.get('samples_out_of_order')}, "
-             f"link losses {task.get('link_losses')}")
+             f"link losses {task.get('link_losses')}" + (" (its last health in the run)" if health_at_end else ""))
     v.fig(f"{name}_rtt_p50_us", dd["round_trip_p50_s"] * 1e6)
     v.fig(f"{name}_rtt_p99_us", dd["round_trip_p99_s"] * 1e6)
     v.fig(f"{name}_rtt_max_us", dd["round_trip_max_s"] * 1e6)
@@ -572,6 +578,225 @@ def check_netem(v, a, cfg):
         v.summary.append(f"rtt p50 {p50:.1f} ms")
 
 
+# ---- the board build on the link; the secure profile on the link (issue 15 item 5) -------------
+PSI_TOL_DEG = 1e-6  # as tests/cross/loopback.sh
+
+
+def read_procs(d):
+    """{name: {netns, exe, program, machine}} (case.sh proc_note)."""
+    out = {}
+    p = os.path.join(d, "procs")
+    if os.path.exists(p):
+        for line in open(p):
+            f = line.split()
+            out[f[0]] = dict(zip(f[1::2], f[2::2]))
+    return out
+
+
+def namespaces(d):
+    """(board, ground) namespace names from the case's notes."""
+    p = os.path.join(d, "notes")
+    for line in open(p) if os.path.exists(p) else []:
+        m = re.match(r"namespaces (\S+) (\S+),", line)
+        if m:
+            return m[1], m[2]
+    return None, None
+
+
+def psi_compare(v, a, first, second):
+    """Ψ0 and final Ψ of two lockstep runs within PSI_TOL_DEG; the largest |ΔΨ| over the run."""
+    s1, s2 = (summary(os.path.join(a.dir, n, "out")) for n in (first, second))
+    for n, s in ((first, s1), (second, s2)):
+        v.expect(s.get("status") == "ok" and s.get("replies_missing", -1) == 0,
+                 f"{n}: status {s.get('status')}, {s.get('steps')} steps, replies missing "
+                 f"{s.get('replies_missing')}")
+    for key in ("psi0_deg", "psi_final_deg"):
+        x1, x2 = s1.get(key), s2.get(key)
+        ok = isinstance(x1, (int, float)) and isinstance(x2, (int, float))
+        diff = abs(x1 - x2) if ok else float("nan")
+        v.fig(f"{first}_{key}", x1)
+        v.fig(f"{second}_{key}", x2)
+        v.fig(f"{key}_difference", diff)
+        v.expect(ok and diff <= PSI_TOL_DEG,
+                 f"{key}: {first} {x1!r}, {second} {x2!r}, |difference| {diff:.3g} deg (<= {PSI_TOL_DEG:g})")
+    # Beyond tests/cross/loopback.sh (which prints the largest difference over the run but
+    # asserts only the two values): near the end of Example 1 Ψ is about 2e-6 deg and a run
+    # 100 s shorter ends within 1e-6 deg of the full one; so the runs must also have the same
+    # steps, and Ψ must agree within the tolerance at every step.
+    t1 = read_csv(os.path.join(a.dir, first, "out", "telemetry.csv"))
+    t2 = read_csv(os.path.join(a.dir, second, "out", "telemetry.csv"))
+    worst, at = float("nan"), None
+    if t1 and len(t1) == len(t2):
+        worst, at = max((abs(float(x["psi_deg"]) - float(y["psi_deg"])), x["step"]) for x, y in zip(t1, t2))
+    v.fig("largest_psi_difference_over_run_deg", worst)
+    v.expect(s1.get("steps") == s2.get("steps") and len(t1) == len(t2) and worst <= PSI_TOL_DEG,
+             f"the same run: {s1.get('steps')} and {s2.get('steps')} steps, largest |ΔΨ| over the run "
+             f"{worst:.3g} deg (step {at}; <= {PSI_TOL_DEG:g})")
+    v.fig("telemetry_identical", open(os.path.join(a.dir, first, "out", "telemetry.csv"), "rb").read() ==
+          open(os.path.join(a.dir, second, "out", "telemetry.csv"), "rb").read() if t1 and t2 else False)
+    v.summary.append(f"Ψ0 {s1.get('psi0_deg')!r}, final {s1.get('psi_final_deg')!r} / "
+                     f"{s2.get('psi_final_deg')!r} (Δ {v.figures['psi_final_deg_difference']:.2g})")
+
+
+def over_the_veth(v, cnt, label0, label1, name, steps):
+    """Both sides sent at least one datagram per step over the veth during a run."""
+    c0, c1 = cnt.get(label0, {}), cnt.get(label1, {})
+    n = {sd: c1.get(sd, {}).get("tx", (0, 0))[0] - c0.get(sd, {}).get("tx", (0, 0))[0]
+         for sd in ("board", "ground")}
+    v.fig(f"{name}_packets_board_to_ground", n["board"])
+    v.fig(f"{name}_packets_ground_to_board", n["ground"])
+    v.expect(steps > 0 and n["board"] >= steps and n["ground"] >= steps,
+             f"{name}: the run went over the veth (192.0.2.1 <-> 192.0.2.2): {n['board']} packets "
+             f"board -> ground, {n['ground']} ground -> board for {steps} steps")
+
+
+def check_cross(v, a, cfg):
+    for n in ("aarch64", "native"):
+        lockstep_part(v, a, n)
+    cnt = check_escaped(v, a)
+    procs = read_procs(a.dir)
+    board_ns, _ = namespaces(a.dir)
+    pa, pn = procs.get("task_aarch64", {}), procs.get("task_native", {})
+    v.expect(os.path.basename(pa.get("exe", "")) == "qemu-aarch64" and pa.get("machine") == "AArch64"
+             and pa.get("netns") == board_ns,
+             f"the first task was the aarch64 acs_task under qemu-aarch64 in {board_ns} (exe "
+             f"{pa.get('exe')}, program {pa.get('program')} {pa.get('machine')}, namespace {pa.get('netns')})")
+    v.expect(pn.get("machine") == "Advanced_Micro_Devices_X86-64" and pn.get("netns") == board_ns,
+             f"the second task was the native acs_task in {board_ns} ({pn.get('program')} {pn.get('machine')}, "
+             f"namespace {pn.get('netns')})")
+    for n, (l0, l1) in (("aarch64", ("before", "aarch64_done")), ("native", ("aarch64_done", "after"))):
+        over_the_veth(v, cnt, l0, l1, n, summary(os.path.join(a.dir, n, "out")).get("steps", 0))
+    psi_compare(v, a, "aarch64", "native")
+    for n in ("aarch64", "native"):
+        s = summary(os.path.join(a.dir, n, "out"))
+        if s:
+            v.fig(f"{n}_sim_wall_s", s.get("wall_s"))
+            v.fig(f"{n}_rtt_p50_us", s["dds"]["round_trip_p50_s"] * 1e6)
+    f = v.figures
+    if "aarch64_sim_wall_s" in f and "native_sim_wall_s" in f:
+        v.summary.append(f"runs {f['aarch64_sim_wall_s']:.1f} s (qemu) / {f['native_sim_wall_s']:.1f} s, "
+                         f"rtt p50 {f.get('aarch64_rtt_p50_us', 0):.0f} / {f.get('native_rtt_p50_us', 0):.0f} µs")
+
+
+def guid_prefix_of(cert_pem):
+    """The first 6 bytes of the GUID prefix DDS Security derives from a certificate (DDS
+    Security 1.1 §9.3.3: bit 47 set, then the first 47 bits of SHA-256 of the DER subject), hex."""
+    import base64
+    import hashlib
+    der = base64.b64decode("".join(x for x in open(cert_pem).read().splitlines()
+                                   if x and not x.startswith("-----")))
+
+    def tlv(i):
+        n, j = der[i + 1], i + 2
+        if n & 0x80:
+            k = n & 0x7F
+            n, j = int.from_bytes(der[j:j + k], "big"), j + k
+        return der[i], j, j + n
+    _, cert, _ = tlv(0)
+    _, i, end = tlv(cert)  # tbsCertificate
+    fields = []
+    while i < end:
+        tag, _, nxt = tlv(i)
+        fields.append((tag, i, nxt))
+        i = nxt
+    if fields[0][0] == 0xA0:  # [0] version
+        fields = fields[1:]
+    _, s0, s1 = fields[4]  # serialNumber, signature, issuer, validity, subject
+    h = hashlib.sha256(der[s0:s1]).digest()
+    return ((1 << 47) | (int.from_bytes(h[:6], "big") >> 1)).to_bytes(6, "big").hex()
+
+
+def check_secure(v, a, cfg):
+    plain = lockstep_part(v, a, "plain", health_at_end=True)
+    secure = lockstep_part(v, a, "secure", health_at_end=True)
+    cnt = check_escaped(v, a)
+    ex = read_exits(a.dir)
+    for n, (l0, l1) in (("plain", ("before", "plain_done")), ("secure", ("plain_done", "after"))):
+        over_the_veth(v, cnt, l0, l1, n, summary(os.path.join(a.dir, n, "out")).get("steps", 0))
+    if plain is not None and secure is not None:
+        psi_compare(v, a, "plain", "secure")
+
+    # The captures on the veth: plain text on the plain bus, none on the secure one (beyond the
+    # participant announcements and the authentication handshake, which DDS Security sends in
+    # clear: certificates and the signed permissions documents, whose grants name the topics).
+    caps = {}
+    for n in ("plain", "secure"):
+        p = os.path.join(a.dir, f"cap_{n}.json")
+        caps[n] = json.load(open(p)) if os.path.exists(p) else {}
+    cp, cs = caps["plain"], caps["secure"]
+    if not v.expect(cp and cs, "both captures on the veth present (cap_plain.json, cap_secure.json)"):
+        return
+    type_name = "acs::msg::SensorSample"
+    for n, c in (("plain", cp), ("secure", cs)):
+        v.fig(f"capture_{n}_udp", c["udp"])
+        v.fig(f"capture_{n}_kernel_drops", c["kernel_drops"])
+        v.fig(f"capture_{n}_classes", c["classes"])
+        v.fig(f"capture_{n}_needles", {k: x["by_class"] for k, x in c["needles"].items()})
+    rtps = lambda c: sum(x for k, x in c["classes"].items() if k != "not_rtps")  # noqa: E731
+    pl_user, pl_needle = cp["classes"].get("user_data", 0), cp["needles"].get(a.needle, {}).get("total", 0)
+    pl_type = cp["needles"].get(type_name, {}).get("total", 0)
+    v.expect(pl_user >= 1000 and pl_needle > 0 and pl_type > 0 and cp["classes"].get("srtps", 0) == 0,
+             f"plain bus: the plaintext is on the wire: {pl_user} plain sample datagrams of {cp['udp']}, "
+             f"{a.needle!r} in {pl_needle}, {type_name!r} in {pl_type}, 0 protected ({cp['classes'].get('srtps', 0)})")
+    srtps, total = cs["classes"].get("srtps", 0), rtps(cs)
+    se_needle = cs["needles"].get(a.needle, {})
+    se_type = cs["needles"].get(type_name, {}).get("total", 0)
+    outside_handshake = {k: x for k, x in se_needle.get("by_class", {}).items() if k != "handshake"}
+    v.fig("capture_secure_protected_fraction", srtps / max(total, 1))
+    v.expect(total >= 1000 and srtps >= 0.95 * total and cs["classes"].get("user_data", 0) == 0,
+             f"secure bus: encrypted on the wire: {srtps} of {total} RTPS datagrams protected whole "
+             f"(SRTPS), {cs['classes'].get('user_data', 0)} plain sample datagrams")
+    v.expect(se_type == 0 and not outside_handshake,
+             f"secure bus: no plaintext: {type_name!r} in {se_type} datagrams; {a.needle!r} in "
+             f"{se_needle.get('total', 0)} ({se_needle.get('by_class', {})}), allowed in the "
+             f"authentication handshake only (the signed permissions document)")
+    v.summary.append(f"capture plain {cp['udp']} (user data {pl_user}, {a.needle} {pl_needle}), secure "
+                     f"{cs['udp']} ({100 * srtps / max(total, 1):.1f} % SRTPS, {a.needle} "
+                     f"{se_needle.get('total', 0)} in handshake, type name {se_type})")
+
+    # The pins with real addresses: the participant at the board's address carries the
+    # controller's certificate-derived prefix that acs_sim pins, the one at the ground's the
+    # actuator's that acs_task pins; nothing was refused.
+    want = {n: guid_prefix_of(os.path.join(a.pki, n, "cert.pem")) for n in ("controller", "actuator", "operator")}
+    v.fig("guid_prefixes", want)
+    pb = set(cs.get("prefixes", {}).get("192.0.2.1", {}))
+    pg = set(cs.get("prefixes", {}).get("192.0.2.2", {}))
+    v.expect(pb == {want["controller"]} and want["actuator"] in pg and pg <= {want["actuator"], want["operator"]},
+             f"secure bus: every datagram from 192.0.2.1 carries the controller's prefix {want['controller']} "
+             f"({sorted(pb)}); those from 192.0.2.2 the actuator's {want['actuator']} (and the operator's "
+             f"{want['operator']}): {sorted(pg)}")
+    v.expect(want["controller"] not in set(cp.get("prefixes", {}).get("192.0.2.1", {})),
+             "plain bus: the board's participant does not carry the certificate prefix (control)")
+    task, _ = task_line(os.path.join(a.dir, "secure", "task.log"))
+    pins = {k: task.get(k) for k in ("refused_by_pin", "refused_writers", "samples_refused_by_pin",
+                                     "sample_writers_refused")}
+    v.fig("task_pins", pins)
+    v.expect(all(x == 0 for x in pins.values()),
+             f"the task's pins refused nothing from the real actuator and operator: {pins}")
+    sec = summary(os.path.join(a.dir, "secure", "out")).get("dds", {}).get("security", {})
+    v.fig("sim_security", sec)
+    v.expect(sec.get("profile") == "secure" and sec.get("pinned_controller_prefix") == want["controller"]
+             and sec.get("torques_refused_sender") == 0 and sec.get("torque_writers_refused") == 0
+             and sec.get("task_commands_refused_sender") == 0,
+             f"the simulator pinned the controller {sec.get('pinned_controller_prefix')} (= "
+             f"{want['controller']}) and refused nothing: torques {sec.get('torques_refused_sender')}, "
+             f"writers {sec.get('torque_writers_refused')}, commands {sec.get('task_commands_refused_sender')}")
+
+    # The consoles, from ground, after each run (the task still running).
+    c = {k: ex.get(f"{k}.exit") for k in ("ctl_plain_bus", "ctl_plain", "ctl_secure", "ctl_secure_xml")}
+    v.fig("console_exits", c)
+    v.expect(c["ctl_plain_bus"] == 0, f"control: the plain console answered by the plain task ({c['ctl_plain_bus']})")
+    v.expect(c["ctl_plain"] == 3, f"a plain participant does not discover the secure task: acs_ctl "
+                                  f"health exit {c['ctl_plain']} (3: no answer)")
+    v.expect(c["ctl_secure"] == 0, f"authenticated across the link: acs_ctl --security (operator) health "
+                                   f"exit {c['ctl_secure']}")
+    v.expect(c["ctl_secure_xml"] == 0, f"the secure board XML alone (ACS_IDENTITY=operator, no --security): "
+                                       f"exit {c['ctl_secure_xml']}")
+    v.summary.append(f"consoles plain {c['ctl_plain']}, secure {c['ctl_secure']}; pins refused "
+                     f"{pins.get('samples_refused_by_pin')}/{pins.get('refused_by_pin')}/"
+                     f"{sec.get('torques_refused_sender')}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--case", required=True)
@@ -586,13 +811,15 @@ def main():
     ap.add_argument("--rate", default="12kbit")
     ap.add_argument("--wall-s", type=float, default=0.0)
     ap.add_argument("--attempt", type=int, default=1)
+    ap.add_argument("--needle", default="acs_SensorSample")
+    ap.add_argument("--pki", default="")
     a = ap.parse_args()
     with open(a.config, "rb") as f:
         cfg = tomllib.load(f)
     v = Verdict(a.case)
     print(f"check {a.case} ({a.dir}):")
     {"realtime": check_realtime, "rtt": check_rtt, "lockstep_loss": check_lockstep_loss,
-     "netem": check_netem}[a.kind](v, a, cfg)
+     "netem": check_netem, "cross": check_cross, "secure": check_secure}[a.kind](v, a, cfg)
     failed = v.failed()
     verdict = "passed" if not failed and v.checks else "failed"
     # Checks failed while the machine itself stalled (stall_monitor.py) for a quarter of the

@@ -9,19 +9,24 @@
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (RelWithDebInfo), BUILD_JOBS (nproc),
 # JOBS (cases at a time, default 3; the realtime cases are 10 Hz loops and use little CPU),
-# OUT (default BUILD_DIR/network-cases), ACS_NET_NO_BUILD=1 (use the programs as built).
+# OUT (default BUILD_DIR/network-cases), ACS_NET_NO_BUILD=1 (use the programs as built),
+# AARCH64_BUILD (the aarch64 build of cross_lockstep_unicast, default build/aarch64: configured
+# with the aarch64 preset when it has no CMakeCache.txt, the cross toolchain installed by
+# toolchains/setup.sh when missing, acs_task built in it; without it the case is skipped).
 # Also as ctest: ctest -L network (one test per case; skipped without network namespaces).
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${BUILD_DIR:-$root/build}
 case "$build" in /*) ;; *) build=$root/$build ;; esac
 out=${OUT:-$build/network-cases}
+a64_build=${AARCH64_BUILD:-$root/build/aarch64}
+case "$a64_build" in /*) ;; *) a64_build=$root/$a64_build ;; esac
 jobs=${JOBS:-3}
 
 all_cases=(rtt_veth_vs_loopback lockstep_loss10_both
   loss1_board_to_ground loss1_ground_to_board loss10_board_to_ground loss10_ground_to_board
   burst_both partition2_both partition10_both asymmetric_torques_blocked
-  rate_limit_torques iface_restart_board delay_jitter_netem)
+  rate_limit_torques iface_restart_board delay_jitter_netem cross_lockstep_unicast secure_link)
 cases=("$@")
 [ ${#cases[@]} -gt 0 ] || cases=("${all_cases[@]}")
 
@@ -30,11 +35,31 @@ if [ "${ACS_NET_NO_BUILD:-0}" != 1 ]; then
   "$root/tests/install-deps.sh" || exit 1                    # the project's set (the build)
   "$root/tests/install-deps.sh" nftables iproute2 python3 || exit 1  # the bed: nft, ip, tc; checks
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}" >/dev/null || exit 1
-  cmake --build "$build" -j "${BUILD_JOBS:-$(nproc)}" --target acs_task acs_sim net_tap >/dev/null || exit 1
+  cmake --build "$build" -j "${BUILD_JOBS:-$(nproc)}" --target acs_task acs_sim net_tap acs_ctl >/dev/null || exit 1
+  if [[ " ${cases[*]} " == *" cross_lockstep_unicast "* ]]; then
+    # The board build (the aarch64 preset): a failure here leaves the case to skip and say so.
+    if [ ! -f "$a64_build/CMakeCache.txt" ] && [ "$a64_build" = "$root/build/aarch64" ]; then
+      if ! { { "$root/toolchains/setup.sh" --check >/dev/null || "$root/toolchains/setup.sh"; } &&
+             (cd "$root" && cmake --preset aarch64 >/dev/null); }; then
+        echo "network: the aarch64 preset could not be configured; cross_lockstep_unicast will be skipped" >&2
+      fi
+    fi
+    if [ -f "$a64_build/CMakeCache.txt" ]; then
+      cmake --build "$a64_build" -j "${BUILD_JOBS:-$(nproc)}" --target acs_task >/dev/null ||
+        echo "network: the aarch64 acs_task did not build; cross_lockstep_unicast will be skipped or fail" >&2
+    fi
+  fi
 fi
 t_built=$EPOCHREALTIME
-exe() { find "$build" -type f -name "$1" -perm -u+x -path "*/$2/*" | head -n 1; }
+# The program at its place in the build tree; else the first one found (but never one of a
+# preset's build nested in it, e.g. build/aarch64's acs_task when BUILD_DIR is build).
+exe() {
+  if [ -x "$build/$2/$1" ]; then echo "$build/$2/$1"; return; fi
+  find "$build" -type f -name "$1" -perm -u+x -path "*/$2/*" -not -path "$build/aarch64/*" \
+    -not -path "$build/cortex-m7*/*" | head -n 1
+}
 task=$(exe acs_task src/task) sim=$(exe acs_sim sim/app) tap=$(exe net_tap tests/network)
+ctl=$(exe acs_ctl src/ctl)
 if [ -z "$task" ] || [ -z "$sim" ] || [ -z "$tap" ]; then
   echo "network: acs_task, acs_sim or net_tap not built in $build" >&2
   exit 1
@@ -55,7 +80,8 @@ trap 'stop_all; exit 143' TERM HUP
 
 launch() {  # CASE: case.sh in the background, its output in OUT/CASE.log
   bash "$root/tests/network/case.sh" "$1" --task "$task" --sim "$sim" --tap "$tap" \
-    --python "$python" --out "$out" >"$out/$1.log" 2>&1 &
+    --python "$python" --out "$out" --task-aarch64 "$a64_build/src/task/acs_task" ${ctl:+--ctl "$ctl"} \
+    >"$out/$1.log" 2>&1 &
   running[$1]=$!
   echo "network: started $1"
 }
@@ -74,7 +100,11 @@ reap() {  # waits until fewer than $1 cases run
 }
 
 for c in "${cases[@]}"; do
-  if [ "$c" = rtt_veth_vs_loopback ] || [ "$c" = lockstep_loss10_both ]; then  # alone: round trips
+  case "$c" in  # alone: round trips (lockstep, both cores busy)
+    rtt_veth_vs_loopback|lockstep_loss10_both|cross_lockstep_unicast|secure_link) alone=1 ;;
+    *) alone=0 ;;
+  esac
+  if [ "$alone" = 1 ]; then
     reap 1
     launch "$c"
     reap 1

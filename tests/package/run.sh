@@ -567,11 +567,29 @@ fly_example1() {
   /usr/bin/acs_sim --scenario "$scenario" --controller dds-lockstep --domain "$domain" \
     --out "$out" --no-plots --max-wall-s 300 >"$fly/sim.log" 2>&1
   rc=$?
+  # The operator's console, installed, against the installed task still running: its events
+  # (the stream of the run, a late joiner's history), its health, and a command with its
+  # acknowledgement.
+  local ctl_rc=0 ctl_events ctl_health ctl_mode ctl
+  ctl=(/usr/bin/acs_ctl --config "$cfg" --domain "$domain" --timeout 10)
+  ctl_events=$("${ctl[@]}" events 2>&1) || ctl_rc=1
+  ctl_health=$("${ctl[@]}" health --json 2>&1) || ctl_rc=1
+  ctl_mode=$("${ctl[@]}" mode standby 2>&1) || ctl_rc=1
   set -e
   kill -TERM "$task_pid" 2>/dev/null || true
   task_rc=0
   wait "$task_pid" || task_rc=$?
   task_pid=""
+  printf '%s\n' "$ctl_events" | sed 's/^/package: acs_ctl events: /'
+  say "acs_ctl mode standby: $ctl_mode"
+  [ "$ctl_rc" -eq 0 ] || fail "the installed acs_ctl against the installed acs_task failed (above)"
+  for e in CONFIG_LOADED TASK_STARTED STREAM_STARTED; do
+    grep -q " $e " <<<"$ctl_events" || fail "acs_ctl events: no $e event from the installed task"
+  done
+  grep -q '"cycles":15001' <<<"$ctl_health" ||
+    fail "acs_ctl health --json: not the run's 15001 cycles: $ctl_health"
+  grep -Eq '^accepted \(counter [0-9]+, mode [A-Z]+\)$' <<<"$ctl_mode" ||
+    fail "acs_ctl mode standby was not accepted: $ctl_mode"
   if [ "$rc" -ne 0 ]; then
     tail -n 20 "$fly/sim.log" >&2
     tail -n 5 "$fly/task.log" >&2

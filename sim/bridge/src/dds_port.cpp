@@ -438,8 +438,7 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     sleep_until(realtime_start_ns_ +
                 static_cast<std::int64_t>(static_cast<double>(realtime_step_) * wall_step_s * 1e9));
     ++realtime_step_;
-    io_.write_sample(msg);
-    note_sent(sample.sequence);
+    note_sent(sample.sequence, io_.write_sample(msg));
     take_health();
     int n = 0;
     take_controller_torques(n);
@@ -455,8 +454,7 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     return;
   }
   const std::int64_t t_sent = mono_ns();
-  io_.write_sample(msg);
-  note_sent(sample.sequence);
+  note_sent(sample.sequence, io_.write_sample(msg));
   const std::int64_t deadline = t_sent + static_cast<std::int64_t>(cfg_.reply_timeout_s * 1e9);
   while (true) {
     int n = 0;
@@ -489,12 +487,19 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
 
 bool DdsPort::send_unanswered(const SensorSample& sample) {
   const bool ok = io_.write_sample(to_msg(sample));
-  note_sent(sample.sequence);
+  note_sent(sample.sequence, ok);
   return ok;
 }
 
-void DdsPort::note_sent(std::uint64_t sequence) {
-  ++stats_.samples_sent;
+// A sample whose write failed (dds_write refused it: a full history under a rate limit, a
+// deleted writer) was not sent; its sequence number is used up all the same, so the task
+// counts it missing, and the two counts agree.
+void DdsPort::note_sent(std::uint64_t sequence, bool written) {
+  if (written) {
+    ++stats_.samples_sent;
+  } else {
+    ++stats_.sample_write_failures;
+  }
   highest_sent_sequence_ = std::max(highest_sent_sequence_, sequence);
 }
 
@@ -510,7 +515,11 @@ bool DdsPort::send_foreign_torque(const SensorSample& sample) {
 
 bool DdsPort::send_from_second_writer(const SensorSample& sample) {
   const bool ok = io_.write_sample_second_writer(to_msg(sample));
-  ++stats_.samples_sent;
+  if (ok) {
+    ++stats_.samples_sent;
+  } else {
+    ++stats_.sample_write_failures;
+  }
   return ok;
 }
 

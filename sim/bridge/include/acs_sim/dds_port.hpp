@@ -74,7 +74,8 @@ struct CommandRecord {
 };
 
 struct DdsPortStats {
-  std::uint64_t samples_sent = 0;
+  std::uint64_t samples_sent = 0;           // written (dds_write accepted them)
+  std::uint64_t sample_write_failures = 0;  // refused by dds_write: not sent
   std::uint64_t replies = 0;
   std::uint64_t reply_timeouts = 0;
   std::uint64_t unmatched_replies = 0;  // answers to other samples, or SAFE zero torques
@@ -141,7 +142,8 @@ class DdsPort final : public ControllerPort {
   // DdsRunError for a second controller.
   void take_controller_torques(int& n);
   bool accept_torque_writer(std::uint64_t writer, std::uint64_t sample_sequence, std::int64_t now_ns);
-  void note_sent(std::uint64_t sequence);  // a sample of this port's own writer went out
+  // A sample of this port's own writer: written (counted sent) or refused by the writer.
+  void note_sent(std::uint64_t sequence, bool written);
   bool accept_health_writer(std::uint64_t writer, std::int64_t now_ns);
   // Adds wall time spent waiting without an answer; throws DdsRunError past the timeout.
   void no_answer_for(std::int64_t waited_ns, const char* what);
