@@ -27,6 +27,7 @@ native=(
 foreign=(
   cyclonedds-dev:arm64
   libgtest-dev:arm64
+  libssl-dev:arm64      # libcrypto: the DDS Security profile's checks in the arm64 acs_task
 )
 
 check_only=0

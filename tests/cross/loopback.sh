@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # Cross-architecture loopback: Example 1 flown by the aarch64 acs_task (under qemu-aarch64)
 # against the x86-64 host acs_sim over Cyclone DDS on loopback, in lockstep, and the same with
-# the native (x86-64) acs_task. Prints Ψ0 and final Ψ of both runs and their difference and
-# exits non-zero unless both runs completed (status ok, no missing replies) and both Ψ0 and
-# final Ψ agree within 1e-6 deg.
+# the native (x86-64) acs_task; then the aarch64 acs_task again on the DDS Security profile
+# (a test PKI made by config/security/make-pki.sh in the output folder; both programs with
+# --security; config/security/cyclonedds-secure-loopback.xml), when the aarch64 build has it
+# (OpenSSL: toolchains/setup.sh installs libssl-dev:arm64). Prints Ψ0 and final Ψ of the runs
+# and their difference and exits non-zero unless every run completed (status ok, no missing
+# replies), all have the same number of steps, and Ψ agrees within 1e-6 deg at every step
+# (Ψ0 and final Ψ alone are too weak a check: final Ψ is 2e-6 deg).
 # Usage: tests/cross/loopback.sh [HOST_BUILD] [AARCH64_BUILD]
 #   HOST_BUILD     host build with acs_sim and acs_task (default build/host: the host preset)
 #   AARCH64_BUILD  aarch64 cross build with acs_task (default build/aarch64: the aarch64 preset)
@@ -85,6 +89,10 @@ trap cleanup EXIT
 fly() {
   local name=$1 dom=$2
   shift 2
+  local sim_extra=()
+  if [ -n "${FLY_SIM_ARGS:-}" ]; then
+    read -r -a sim_extra <<<"$FLY_SIM_ARGS"
+  fi
   local dir=$out/$name rc=0 task_rc=0 t
   rm -rf "$dir"
   mkdir -p "$dir"
@@ -94,7 +102,7 @@ fly() {
   task_pid=$!
   timeout -s KILL "$run_timeout" "$sim" --scenario "$scenario" --controller dds-lockstep \
     --domain "$dom" --no-plots --quiet --out "$dir" --reply-timeout 10 --connect-timeout 60 \
-    >"$dir/sim.log" 2>&1 || rc=$?
+    "${sim_extra[@]}" >"$dir/sim.log" 2>&1 || rc=$?
   kill -TERM "$task_pid" 2>/dev/null || true
   wait "$task_pid" || task_rc=$?
   task_pid=
@@ -117,9 +125,29 @@ echo "cross-loopback: aarch64 acs_task under $qemu -L $qemu_prefix; native acs_t
 fail=0
 fly aarch64 "$domain" "$qemu" -L "$qemu_prefix" "$a64_task" || fail=1
 fly native $(( domain + 1 )) "$native_task" || fail=1
+runs=(aarch64 native)
+# The secure profile on the board build: only if it was built with OpenSSL (the task says
+# "no support" otherwise, and that is reported, not hidden).
+if grep -q "\[no_support\]" <("$qemu" -L "$qemu_prefix" "$a64_task" --config "$config" \
+     --security /nonexistent --check-config 2>&1); then
+  echo "cross-loopback: the aarch64 acs_task has no DDS Security support (no libcrypto in its" \
+    "build): the secure run is not made (toolchains/setup.sh installs libssl-dev:arm64)" >&2
+  fail=1
+else
+  pki=$out/pki
+  "$root/config/security/make-pki.sh" "$pki" >/dev/null
+  secure_uri="file://$root/config/security/cyclonedds-secure-loopback.xml,<Discovery><Tag>$tag-secure</Tag></Discovery>"
+  CYCLONEDDS_URI=$secure_uri FLY_SIM_ARGS="--security $pki" \
+    fly aarch64-secure $(( domain + 2 )) "$qemu" -L "$qemu_prefix" "$a64_task" --security "$pki" || fail=1
+  runs+=(aarch64-secure)
+  if ! grep -q "secure profile: identity" "$out/aarch64-secure/task.log"; then
+    echo "cross-loopback: the aarch64-secure task did not report its secure profile" >&2
+    fail=1
+  fi
+fi
 [ "$fail" -eq 0 ] || exit 1
 
-for name in aarch64 native; do
+for name in "${runs[@]}"; do
   s=$out/$name/summary.json
   status=$(json "$s" status)
   missing=$(json "$s" replies_missing)
@@ -135,6 +163,16 @@ done
 
 a=$out/aarch64/summary.json
 n=$out/native/summary.json
+for other in "${runs[@]:2}"; do
+  if [ "$(json "$out/$other/summary.json" steps)" != "$(json "$n" steps)" ]; then
+    echo "cross-loopback: $other flew $(json "$out/$other/summary.json" steps) steps, native $(json "$n" steps)" >&2
+    fail=1
+  fi
+done
+if [ "$(json "$a" steps)" != "$(json "$n" steps)" ]; then
+  echo "cross-loopback: aarch64 flew $(json "$a" steps) steps, native $(json "$n" steps)" >&2
+  fail=1
+fi
 for key in psi0_deg psi_final_deg; do
   va=$(json "$a" $key)
   vn=$(json "$n" $key)
@@ -148,14 +186,21 @@ for key in psi0_deg psi_final_deg; do
   fi
 done
 
-# Not a pass criterion: how far the two runs are apart over the whole manoeuvre.
-awk -F, 'NR == FNR { if (FNR > 1) p[FNR] = $3; next }
-  FNR > 1 && (FNR in p) { d = $3 - p[FNR]; if (d < 0) d = -d; if (d > m) { m = d; s = $1 } }
-  END { printf "cross-loopback: largest |Ψ difference| over the run %.3g deg (step %s)\n", m, s }' \
-  "$out/native/telemetry.csv" "$out/aarch64/telemetry.csv"
+# Every step: Ψ (telemetry column 3) of each run against the native run's, within tol_deg.
+for name in "${runs[@]}"; do
+  [ "$name" = native ] && continue
+  if ! awk -F, -v tol="$tol_deg" -v who="$name" 'NR == FNR { if (FNR > 1) p[FNR] = $3; n = FNR; next }
+      FNR > 1 { if (!(FNR in p)) { bad = 1; next } d = $3 - p[FNR]; if (d < 0) d = -d; if (d > m) { m = d; s = $1 } }
+      END { printf "cross-loopback: %s: largest |Ψ difference| from native over the run %.3g deg (at step %s)\n", who, m, s
+            exit !(m <= tol && !bad && FNR == n) }' \
+      "$out/native/telemetry.csv" "$out/$name/telemetry.csv"; then
+    echo "cross-loopback: $name: Ψ differs from the native run by more than $tol_deg deg at some step" >&2
+    fail=1
+  fi
+done
 
 if [ "$fail" -ne 0 ]; then
   echo "cross-loopback: FAILED ($(elapsed "$t_all") s)" >&2
   exit 1
 fi
-echo "cross-loopback: passed (Ψ0 and final Ψ agree within $tol_deg deg) in $(elapsed "$t_all") s"
+echo "cross-loopback: passed (${runs[*]}: Ψ agrees within $tol_deg deg at every step) in $(elapsed "$t_all") s"
