@@ -69,3 +69,19 @@ if(ACS_INSTALL AND NOT CMAKE_CROSSCOMPILING AND NOT ACS_SANITIZE AND NOT ACS_BUI
   add_test(NAME package_deb COMMAND ${PROJECT_SOURCE_DIR}/tests/package/run.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(package_deb PROPERTIES LABELS "package-deb;long" TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+
+# A campaign on a real single-node Slurm (issue 16 item 6): tests/slurm/run.sh starts its own
+# munged, slurmctld and slurmd (temporary directory, own ports, key and socket), submits
+# sim/slurm/submit.sh's shard array and dependent merge for 40 pass cases in 4 shards, and
+# compares the merged campaign.json and campaign.csv byte for byte with the single-process
+# run's (about 15 s). Needs the slurm-wlm and munge packages (tests/install-deps.sh
+# slurm-wlm munge): skipped (exit 77, with the reason) without them or where the daemons do
+# not start. Labels "slurm" and "long": outside tests/run.sh's default set (-LE long); run
+# with ctest -L slurm (CI: .ci/run). RUN_SERIAL: it takes both cores of the node it defines.
+if(ACS_BUILD_SIM AND NOT CMAKE_CROSSCOMPILING AND NOT ACS_SANITIZE AND NOT ACS_BUILD_FUZZ
+   AND TARGET acs_sim)
+  add_test(NAME slurm_campaign
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/run.sh $<TARGET_FILE:acs_sim> 40 4)
+  set_tests_properties(slurm_campaign PROPERTIES LABELS "slurm;long" TIMEOUT 600
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include <thread>
 
 #include "acs/guidance.hpp"
+#include "acs/version.hpp"
 #include "acs_sim/inprocess_port.hpp"
 #include "acs_sim/simulation.hpp"
 
@@ -682,9 +684,12 @@ void run_case(const ScenarioSpec& base, const CampaignOptions& opt, std::uint64_
   cr.plans_refused = port.controller().counters().plans_refused;
 }
 
-// Every case on `jobs` threads, with a progress bar on a terminal; returns the wall time.
+// The cases `indices` (results[j] is case indices[j]) on `jobs` threads, with a progress bar
+// on a terminal; returns the wall time.
 double run_cases(const ScenarioSpec& base, const CampaignOptions& opt, unsigned jobs,
-                 std::vector<CaseResult>& results) {
+                 const std::vector<std::uint64_t>& indices, std::vector<CaseResult>& results) {
+  const std::uint64_t total = indices.size();
+  results.assign(indices.size(), CaseResult{});
   std::atomic<std::uint64_t> next{0}, done{0};
   const auto t0 = std::chrono::steady_clock::now();
   const auto wall_deadline =
@@ -692,11 +697,11 @@ double run_cases(const ScenarioSpec& base, const CampaignOptions& opt, unsigned 
                std::chrono::duration<double>(opt.max_wall_s));
   auto worker = [&]() {
     for (;;) {
-      const std::uint64_t k = next.fetch_add(1);
-      if (k >= opt.cases) {
+      const std::uint64_t j = next.fetch_add(1);
+      if (j >= total) {
         return;
       }
-      run_case(base, opt, k, wall_deadline, results[k]);
+      run_case(base, opt, indices[j], wall_deadline, results[j]);
       done.fetch_add(1);
     }
   };
@@ -705,15 +710,15 @@ double run_cases(const ScenarioSpec& base, const CampaignOptions& opt, unsigned 
     pool.emplace_back(worker);
   }
   const bool tty = opt.progress && ::isatty(STDERR_FILENO) != 0;
-  while (done.load() < opt.cases) {
+  while (done.load() < total) {
     if (tty) {
-      const double frac = static_cast<double>(done.load()) / static_cast<double>(opt.cases);
+      const double frac = static_cast<double>(done.load()) / static_cast<double>(total);
       const int filled = static_cast<int>(frac * 30.0);
       std::fprintf(stderr, "\rcampaign %s [%s%s] %llu / %llu cases   ", base.name.c_str(),
                    std::string(static_cast<std::size_t>(filled), '#').c_str(),
                    std::string(static_cast<std::size_t>(30 - filled), '.').c_str(),
                    static_cast<unsigned long long>(done.load()),
-                   static_cast<unsigned long long>(opt.cases));
+                   static_cast<unsigned long long>(total));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
@@ -722,8 +727,8 @@ double run_cases(const ScenarioSpec& base, const CampaignOptions& opt, unsigned 
   }
   if (tty) {
     std::fprintf(stderr, "\rcampaign %s [%s] %llu / %llu cases\n", base.name.c_str(),
-                 std::string(30, '#').c_str(), static_cast<unsigned long long>(opt.cases),
-                 static_cast<unsigned long long>(opt.cases));
+                 std::string(30, '#').c_str(), static_cast<unsigned long long>(total),
+                 static_cast<unsigned long long>(total));
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -822,8 +827,6 @@ void write_report(const std::string& path, const ScenarioSpec& base, const Campa
       {"kind", t.reorient ? "reorientation (Theorem 2)" : "stabilization (Theorem 1)"},
       {"cases", opt.cases},
       {"campaign_seed", opt.seed},
-      {"jobs", t.jobs},
-      {"wall_s", t.wall_s},
       {"success_criterion",
        t.reorient ? "terminal error at t1 and final psi below psi_threshold_deg; cases whose plan "
                     "the planner refuses are excluded"
@@ -1304,8 +1307,6 @@ void write_pass_report(const std::string& path, const ScenarioSpec& base,
       {"kind", "ground-station passes"},
       {"cases", opt.cases},
       {"campaign_seed", opt.seed},
-      {"jobs", t.jobs},
-      {"wall_s", t.wall_s},
       {"success_criterion",
        "worst psi <= psi_threshold_deg over every visible window of the run (passes with AOS and "
        "LOS inside the run); a case without such a pass is excluded"},
@@ -1441,39 +1442,771 @@ bool create_out_dir(const std::string& dir) {
 }
 
 // 0 if every counted case succeeded and none failed to run, else 1; says when --max-wall-s
-// stopped the campaign.
-int exit_code(const ScenarioSpec& base, const CampaignOptions& opt, double wall_s, bool all_ok) {
-  if (wall_s > opt.max_wall_s) {
+// stopped the campaign (or, merged, one of its shards).
+int exit_code(const ScenarioSpec& base, const CampaignOptions& opt, bool wall_stopped, bool all_ok) {
+  if (wall_stopped) {
     std::fprintf(stderr, "acs_sim: campaign %s stopped by --max-wall-s %g: cases not finished are "
                          "errors\n", base.name.c_str(), opt.max_wall_s);
   }
   return all_ok ? 0 : 1;
 }
 
-int run_pass_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
-  std::string why;
-  if (!opt.pass.validate(&why) || !check_pass_base(base, opt.pass, &why)) {
-    std::fprintf(stderr, "acs_sim: %s\n", why.c_str());
-    return 2;
+std::string host_name() {
+  char h[256] = {};
+  if (::gethostname(h, sizeof h - 1) != 0) {
+    return "";
   }
+  return h;
+}
+
+// How the campaign ran (the wall time, threads, hosts, shards): campaign_run.json, apart from
+// campaign.json so that campaign.json depends on the campaign only (a merge of shards writes
+// the same bytes as the single-process run).
+struct RunInfo {
+  unsigned jobs = 1;
+  double wall_s = 0.0;
+  bool wall_stopped = false;  // --max-wall-s stopped the run (or a shard)
+  json shards = nullptr;      // merged: one entry per shard
+};
+
+void write_run_info(const std::string& path, const RunInfo& ri) {
+  json j = {{"host", host_name()}, {"jobs", ri.jobs}, {"wall_s", ri.wall_s}};
+  if (!ri.shards.is_null()) {
+    j["merged_shards"] = ri.shards;
+  }
+  std::ofstream(path) << j.dump(2) << '\n';
+}
+
+// ------------------------------------------------------------------------------------------
+// The reports, from the per-case results (a single run's, or those of merged shards).
+
+int finish_stabilize(const ScenarioSpec& base, const CampaignOptions& opt,
+                     std::vector<CaseResult>& results, Tally& t, const RunInfo& ri) {
+  t.jobs = ri.jobs;
+  t.wall_s = ri.wall_s;
+  classify(results, opt, base.sim.psi_threshold_deg, t);
+  if (!create_out_dir(opt.out_dir)) {
+    return 1;
+  }
+  write_case_table(opt.out_dir + "/campaign.csv", results);
+  write_report(opt.out_dir + "/campaign.json", base, opt, results, t);
+  write_run_info(opt.out_dir + "/campaign_run.json", ri);
+  if (opt.plots && !t.settle.empty()) {
+    plot_settle_times(base, opt, t);
+  }
+  print_table(base, opt, t);
+  return exit_code(base, opt, ri.wall_stopped, t.passed == t.counted && t.errors == 0);
+}
+
+int finish_passes(const ScenarioSpec& base, const CampaignOptions& opt,
+                  std::vector<CaseResult>& results, const RunInfo& ri) {
   PassTally t;
-  t.jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<CaseResult> results(opt.cases);
-  t.wall_s = run_cases(base, opt, t.jobs, results);
+  t.jobs = ri.jobs;
+  t.wall_s = ri.wall_s;
   classify_passes(results, opt, base.sim.psi_threshold_deg, t);
   if (!create_out_dir(opt.out_dir)) {
     return 1;
   }
   write_pass_table(opt.out_dir + "/campaign.csv", results);
   write_pass_report(opt.out_dir + "/campaign.json", base, opt, results, t);
+  write_run_info(opt.out_dir + "/campaign_run.json", ri);
   if (opt.plots && !t.worst_psi.empty()) {
     plot_pass_psi(base, opt, t);
   }
   print_pass_table(base, opt, t);
-  return exit_code(base, opt, t.wall_s, t.passed == t.counted && t.errors == 0);
+  return exit_code(base, opt, ri.wall_stopped, t.passed == t.counted && t.errors == 0);
+}
+
+// ------------------------------------------------------------------------------------------
+// Shard files (JSON lines): a header record (format, version, the campaign's parameters, the
+// shard, how it ran), one record per case (everything the reports read, numbers exact), an
+// end record with the case count. Doubles are JSON numbers (nlohmann writes the shortest
+// text that reads back to the same double); a non-finite one is a string "bits:<hex>" of its
+// IEEE bits, so that NaN's sign (printed "-nan") survives too.
+
+constexpr const char* kShardFormat = "acs_sim campaign shard";
+constexpr int kShardVersion = 1;
+
+json jd(double v) {
+  if (std::isfinite(v)) {
+    return v;
+  }
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  char t[32];
+  std::snprintf(t, sizeof t, "bits:%016llx", static_cast<unsigned long long>(b));
+  return t;
+}
+
+double gd(const json& j) {
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s.size() != 21 || s.compare(0, 5, "bits:") != 0) {
+      throw std::runtime_error("a number is the string \"" + s + "\"");
+    }
+    const std::uint64_t b = std::stoull(s.substr(5), nullptr, 16);
+    double v = 0.0;
+    std::memcpy(&v, &b, sizeof v);
+    return v;
+  }
+  if (!j.is_number()) {
+    throw std::runtime_error("a number is " + j.dump());
+  }
+  return j.get<double>();
+}
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char ch : bytes) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+// FNV-1a 64 of a file's bytes, as hex ("" if it cannot be read).
+std::string file_hash(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    return "";
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  char t[24];
+  std::snprintf(t, sizeof t, "%016llx", static_cast<unsigned long long>(fnv1a(bytes)));
+  return t;
+}
+
+// The campaign's parameters: the shards of one campaign have them equal, field by field. The
+// merge rebuilds the reports' inputs (scenario name, file, threshold, mask, kind, ranges) from
+// them: it does not need the scenario file.
+json campaign_identity(const ScenarioSpec& base, const CampaignOptions& opt, const Tally& t) {
+  const CampaignRanges& R = opt.ranges;
+  const PassRanges& P = opt.pass;
+  return json{
+      {"acs_sim", acs::build_description()},
+      {"campaign_kind", to_string(opt.kind)},
+      {"cases", opt.cases},
+      {"campaign_seed", opt.seed},
+      {"shards", opt.shards},
+      {"scenario", base.name},
+      {"scenario_file", base.path},
+      {"scenario_fnv1a", file_hash(base.path)},
+      {"controller_config_file", base.controller_config_path},
+      {"controller_config_fnv1a", file_hash(base.controller_config_path)},
+      {"duration_s", jd(base.sim.duration_s)},
+      {"duration_override_s", jd(opt.duration_override_s)},
+      {"psi_threshold_deg", jd(base.sim.psi_threshold_deg)},
+      {"elevation_mask_rad", jd(base.sim.target.elevation_mask_rad)},
+      {"reorient", t.reorient},
+      {"deadline_s", jd(t.deadline_s)},
+      {"ranges",
+       {{"rate_max_rad_s", jd(R.rate_max_rad_s)},
+        {"inertia_spread", jd(R.inertia_spread)},
+        {"inertia_products", jd(R.inertia_products)},
+        {"noise_scale_max", jd(R.noise_scale_max)},
+        {"torque_scale_min", jd(R.torque_scale_min)},
+        {"torque_scale_max", jd(R.torque_scale_max)},
+        {"station_lat_max_deg", jd(R.station_lat_max_deg)},
+        {"antipodal_cone_deg", jd(R.antipodal_cone_deg)},
+        {"random_attitude", R.randomize_attitude},
+        {"random_target", R.randomize_target}}},
+      {"pass",
+       {{"altitude_min_km", jd(P.altitude_min_km)},
+        {"altitude_max_km", jd(P.altitude_max_km)},
+        {"eccentricity_max", jd(P.eccentricity_max)},
+        {"inclination_min_deg", jd(P.inclination_min_deg)},
+        {"inclination_max_deg", jd(P.inclination_max_deg)},
+        {"pre_aos_s", jd(P.pre_aos_s)},
+        {"post_los_s", jd(P.post_los_s)},
+        {"search_s", jd(P.search_s)}}},
+  };
+}
+
+json summary_json(const Summary& s) {
+  json passes = json::array();
+  for (const Summary::Pass& p : s.passes) {
+    passes.push_back({{"aos_s", jd(p.aos_s)},
+                      {"los_s", jd(p.los_s)},
+                      {"max_elevation_deg", jd(p.max_elevation_deg)},
+                      {"worst_psi_deg", jd(p.worst_psi_deg)},
+                      {"worst_psi_t_s", jd(p.worst_psi_t_s)},
+                      {"psi_aos_deg", jd(p.psi_aos_deg)},
+                      {"max_torque_Nm", jd(p.max_torque_Nm)},
+                      {"saturated_steps", p.saturated_steps},
+                      {"aos_in_run", p.aos_in_run},
+                      {"los_in_run", p.los_in_run}});
+  }
+  return json{{"scenario", s.scenario},
+              {"psi0_deg", jd(s.psi0_deg)},
+              {"psi_final_deg", jd(s.psi_final_deg)},
+              {"settled", s.settled},
+              {"settle_time_s", jd(s.settle_time_s)},
+              {"max_torque_Nm", jd(s.max_torque_Nm)},
+              {"torque_energy", jd(s.torque_energy)},
+              {"has_terminal", s.has_terminal},
+              {"terminal_error_deg", jd(s.terminal_error_deg)},
+              {"steps", s.steps},
+              {"replies_missing", s.replies_missing},
+              {"saturated_steps", s.saturated_steps},
+              {"commands_refused", s.commands_refused},
+              {"actuator_timeouts", s.actuator_timeouts},
+              {"simulated_s", jd(s.simulated_s)},
+              {"station", s.station},
+              {"max_elevation_deg", jd(s.max_elevation_deg)},
+              {"max_elevation_t_s", jd(s.max_elevation_t_s)},
+              {"visible_s", jd(s.visible_s)},
+              {"passes", passes}};
+}
+
+Summary summary_from(const json& j) {
+  Summary s;
+  s.scenario = j.at("scenario").get<std::string>();
+  s.psi0_deg = gd(j.at("psi0_deg"));
+  s.psi_final_deg = gd(j.at("psi_final_deg"));
+  s.settled = j.at("settled").get<bool>();
+  s.settle_time_s = gd(j.at("settle_time_s"));
+  s.max_torque_Nm = gd(j.at("max_torque_Nm"));
+  s.torque_energy = gd(j.at("torque_energy"));
+  s.has_terminal = j.at("has_terminal").get<bool>();
+  s.terminal_error_deg = gd(j.at("terminal_error_deg"));
+  s.steps = j.at("steps").get<std::uint64_t>();
+  s.replies_missing = j.at("replies_missing").get<std::uint64_t>();
+  s.saturated_steps = j.at("saturated_steps").get<std::uint64_t>();
+  s.commands_refused = j.at("commands_refused").get<std::uint64_t>();
+  s.actuator_timeouts = j.at("actuator_timeouts").get<std::uint64_t>();
+  s.simulated_s = gd(j.at("simulated_s"));
+  s.station = j.at("station").get<bool>();
+  s.max_elevation_deg = gd(j.at("max_elevation_deg"));
+  s.max_elevation_t_s = gd(j.at("max_elevation_t_s"));
+  s.visible_s = gd(j.at("visible_s"));
+  for (const json& pj : j.at("passes")) {
+    Summary::Pass p;
+    p.aos_s = gd(pj.at("aos_s"));
+    p.los_s = gd(pj.at("los_s"));
+    p.max_elevation_deg = gd(pj.at("max_elevation_deg"));
+    p.worst_psi_deg = gd(pj.at("worst_psi_deg"));
+    p.worst_psi_t_s = gd(pj.at("worst_psi_t_s"));
+    p.psi_aos_deg = gd(pj.at("psi_aos_deg"));
+    p.max_torque_Nm = gd(pj.at("max_torque_Nm"));
+    p.saturated_steps = pj.at("saturated_steps").get<std::uint64_t>();
+    p.aos_in_run = pj.at("aos_in_run").get<bool>();
+    p.los_in_run = pj.at("los_in_run").get<bool>();
+    s.passes.push_back(p);
+  }
+  return s;
+}
+
+// What a case's run left (classify and classify_passes derive the rest).
+json case_record(const CaseResult& c) {
+  const CaseDraw& d = c.draw;
+  json tracks = json::array();
+  for (const PassTrack& tr : c.tracks) {
+    tracks.push_back({{"psi_at_aos_deg", jd(tr.psi_at_aos_deg)},
+                      {"visible_steps", tr.visible_steps},
+                      {"saturated_steps", tr.saturated_steps},
+                      {"first_saturated_s", jd(tr.first_saturated_s)}});
+  }
+  return json{
+      {"case", c.index},
+      {"seed", c.seed},
+      {"ran", c.ran},
+      {"error", c.error},
+      {"plans_refused", c.plans_refused},
+      {"summary", summary_json(c.summary)},
+      {"draw",
+       {{"rate_rad_s", jd(d.rate_rad_s)},
+        {"noise_scale", jd(d.noise_scale)},
+        {"torque_scale", jd(d.torque_scale)},
+        {"redraws", d.redraws},
+        {"a_m", jd(d.orbit.a_m)},
+        {"e", jd(d.orbit.e)},
+        {"i_rad", jd(d.orbit.i_rad)},
+        {"raan_rad", jd(d.orbit.raan_rad)},
+        {"argp_rad", jd(d.orbit.argp_rad)},
+        {"mean_anomaly_rad", jd(d.orbit.mean_anomaly_rad)},
+        {"altitude_km", jd(d.altitude_km)},
+        {"station_lat_deg", jd(d.station_lat_deg)},
+        {"station_lon_deg", jd(d.station_lon_deg)},
+        {"theta0_draw_rad", jd(d.theta0_draw_rad)},
+        {"start_offset_s", jd(d.start_offset_s)},
+        {"theta0_rad", jd(d.theta0_rad)},
+        {"predicted_aos_s", jd(d.predicted_aos_s)},
+        {"predicted_los_s", jd(d.predicted_los_s)},
+        {"predicted_max_elevation_deg", jd(d.predicted_max_elevation_deg)}}},
+      {"duration_s", jd(c.duration_s)},
+      {"tracks", tracks},
+      {"on_target_s", jd(c.on_target_s)},
+      {"acquired_s", jd(c.acquired_s)},
+      {"psi_min_before_aos_deg", jd(c.psi_min_before_aos_deg)},
+  };
+}
+
+CaseResult case_from(const json& j) {
+  CaseResult c;
+  c.index = j.at("case").get<std::uint64_t>();
+  c.seed = j.at("seed").get<std::uint64_t>();
+  c.ran = j.at("ran").get<bool>();
+  c.error = j.at("error").get<std::string>();
+  c.plans_refused = j.at("plans_refused").get<std::uint64_t>();
+  c.summary = summary_from(j.at("summary"));
+  const json& dj = j.at("draw");
+  CaseDraw& d = c.draw;
+  d.rate_rad_s = gd(dj.at("rate_rad_s"));
+  d.noise_scale = gd(dj.at("noise_scale"));
+  d.torque_scale = gd(dj.at("torque_scale"));
+  d.redraws = dj.at("redraws").get<std::uint32_t>();
+  d.orbit.a_m = gd(dj.at("a_m"));
+  d.orbit.e = gd(dj.at("e"));
+  d.orbit.i_rad = gd(dj.at("i_rad"));
+  d.orbit.raan_rad = gd(dj.at("raan_rad"));
+  d.orbit.argp_rad = gd(dj.at("argp_rad"));
+  d.orbit.mean_anomaly_rad = gd(dj.at("mean_anomaly_rad"));
+  d.altitude_km = gd(dj.at("altitude_km"));
+  d.station_lat_deg = gd(dj.at("station_lat_deg"));
+  d.station_lon_deg = gd(dj.at("station_lon_deg"));
+  d.theta0_draw_rad = gd(dj.at("theta0_draw_rad"));
+  d.start_offset_s = gd(dj.at("start_offset_s"));
+  d.theta0_rad = gd(dj.at("theta0_rad"));
+  d.predicted_aos_s = gd(dj.at("predicted_aos_s"));
+  d.predicted_los_s = gd(dj.at("predicted_los_s"));
+  d.predicted_max_elevation_deg = gd(dj.at("predicted_max_elevation_deg"));
+  c.duration_s = gd(j.at("duration_s"));
+  for (const json& tj : j.at("tracks")) {
+    PassTrack tr;
+    tr.psi_at_aos_deg = gd(tj.at("psi_at_aos_deg"));
+    tr.visible_steps = tj.at("visible_steps").get<std::uint64_t>();
+    tr.saturated_steps = tj.at("saturated_steps").get<std::uint64_t>();
+    tr.first_saturated_s = gd(tj.at("first_saturated_s"));
+    c.tracks.push_back(tr);
+  }
+  c.on_target_s = gd(j.at("on_target_s"));
+  c.acquired_s = gd(j.at("acquired_s"));
+  c.psi_min_before_aos_deg = gd(j.at("psi_min_before_aos_deg"));
+  return c;
+}
+
+// Writes the shard file (to a temporary name, renamed when complete: a shard that died
+// leaves no file under the final name).
+int write_shard(const ScenarioSpec& base, const CampaignOptions& opt, const Tally& t,
+                const std::vector<CaseResult>& results, const RunInfo& ri) {
+  if (!create_out_dir(opt.out_dir)) {
+    return 1;
+  }
+  const std::string path = opt.out_dir + "/" + shard_file_name(opt.shard, opt.shards);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    const json header = {{"format", kShardFormat},
+                         {"version", kShardVersion},
+                         {"shard", opt.shard},
+                         {"shards", opt.shards},
+                         {"case_count", results.size()},
+                         {"host", host_name()},
+                         {"jobs", ri.jobs},
+                         {"wall_s", ri.wall_s},
+                         {"wall_stopped", ri.wall_stopped},
+                         {"max_wall_s", opt.max_wall_s},
+                         {"campaign", campaign_identity(base, opt, t)}};
+    f << header.dump() << '\n';
+    for (const CaseResult& c : results) {
+      f << case_record(c).dump() << '\n';
+    }
+    f << json{{"end", kShardFormat}, {"shard", opt.shard}, {"cases", results.size()}}.dump()
+      << '\n';
+    f.flush();
+    if (!f) {
+      std::fprintf(stderr, "acs_sim: %s: cannot write the shard file\n", tmp.c_str());
+      std::filesystem::remove(tmp);
+      return 1;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::fprintf(stderr, "acs_sim: %s: cannot rename to %s: %s\n", tmp.c_str(), path.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  std::uint64_t errors = 0;
+  for (const CaseResult& c : results) {
+    errors += c.ran ? 0 : 1;
+  }
+  if (opt.progress) {
+    std::printf("campaign %s: shard %u/%u: %zu of %llu cases (%s), %u jobs, %.1f s wall, %llu "
+                "errors -> %s (merge: acs_sim --merge-campaign %s)\n",
+                base.name.c_str(), opt.shard, opt.shards, results.size(),
+                static_cast<unsigned long long>(opt.cases), to_string(opt.kind), ri.jobs, ri.wall_s,
+                static_cast<unsigned long long>(errors), path.c_str(), opt.out_dir.c_str());
+  }
+  if (ri.wall_stopped) {
+    std::fprintf(stderr, "acs_sim: shard %u/%u stopped by --max-wall-s %g: cases not finished "
+                         "are errors in the merged report\n", opt.shard, opt.shards, opt.max_wall_s);
+  }
+  return 0;
+}
+
+// The first field where two identities differ ("ranges.rate_max_rad_s"), "" if none.
+std::string first_difference(const json& a, const json& b, const std::string& prefix,
+                             std::string* va, std::string* vb) {
+  for (auto it = a.begin(); it != a.end(); ++it) {
+    const std::string name = prefix + it.key();
+    if (!b.contains(it.key())) {
+      *va = it.value().dump();
+      *vb = "(missing)";
+      return name;
+    }
+    const json& bv = b.at(it.key());
+    if (it.value().is_object() && bv.is_object()) {
+      const std::string d = first_difference(it.value(), bv, name + ".", va, vb);
+      if (!d.empty()) return d;
+    } else if (it.value() != bv) {
+      *va = it.value().dump();
+      *vb = bv.dump();
+      return name;
+    }
+  }
+  for (auto it = b.begin(); it != b.end(); ++it) {
+    if (!a.contains(it.key())) {
+      *va = "(missing)";
+      *vb = it.value().dump();
+      return prefix + it.key();
+    }
+  }
+  return "";
+}
+
+struct ShardFile {
+  std::string path;
+  json header;
+  std::uint32_t k = 0, m = 0;
+};
+
+bool is_shard_name(const std::string& n) {
+  unsigned k = 0, m = 0;
+  char tail[8] = {};
+  return std::sscanf(n.c_str(), "campaign-shard-%u-of-%u.jsonl%7s", &k, &m, tail) == 2 &&
+         n == shard_file_name(k, m);
+}
+
+[[noreturn]] void refuse(const std::string& why) { throw std::runtime_error(why); }
+
+// Reads one header line (the first of the file).
+ShardFile read_header(const std::string& path) {
+  ShardFile s;
+  s.path = path;
+  std::ifstream f(path, std::ios::binary);
+  if (!f) refuse(path + ": cannot read the shard file");
+  std::string line;
+  if (!std::getline(f, line) || line.empty()) refuse(path + ": empty: not a shard file");
+  try {
+    s.header = json::parse(line);
+  } catch (const std::exception& ex) {
+    refuse(path + ":1: not a shard header (not valid JSON: " + ex.what() + ")");
+  }
+  if (!s.header.is_object() || s.header.value("format", std::string()) != kShardFormat) {
+    refuse(path + ":1: not an acs_sim campaign shard file (no \"format\": \"" + kShardFormat + "\")");
+  }
+  if (s.header.value("version", 0) != kShardVersion) {
+    refuse(path + ":1: shard format version " + s.header.value("version", json()).dump() +
+           ", this acs_sim reads version " + std::to_string(kShardVersion));
+  }
+  try {
+    s.k = s.header.at("shard").get<std::uint32_t>();
+    s.m = s.header.at("shards").get<std::uint32_t>();
+    (void)s.header.at("campaign").at("cases").get<std::uint64_t>();
+  } catch (const std::exception& ex) {
+    refuse(path + ":1: bad shard header: " + ex.what());
+  }
+  if (s.m < 1 || s.m > kMaxShards || s.k < 1 || s.k > s.m) {
+    refuse(path + ":1: shard " + std::to_string(s.k) + "/" + std::to_string(s.m) +
+           " out of range (1 <= K <= M <= " + std::to_string(kMaxShards) + ")");
+  }
+  return s;
+}
+
+// The shard files among the inputs: directories (their campaign-shard-K-of-M.jsonl files, in
+// name order) and files.
+std::vector<std::string> shard_paths(const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> here;
+      for (const fs::directory_entry& e : fs::directory_iterator(in, ec)) {
+        if (e.is_regular_file() && is_shard_name(e.path().filename().string())) {
+          here.push_back(e.path().string());
+        }
+      }
+      if (here.empty()) {
+        refuse(in + ": no shard files (campaign-shard-K-of-M.jsonl) in this directory");
+      }
+      std::sort(here.begin(), here.end());
+      out.insert(out.end(), here.begin(), here.end());
+    } else if (fs::is_regular_file(in, ec)) {
+      out.push_back(in);
+    } else {
+      refuse(in + ": no such shard file or directory");
+    }
+  }
+  // The same file twice (a directory and a file in it, or a directory given twice).
+  std::map<std::string, std::string> seen;
+  for (const std::string& p : out) {
+    std::error_code ec;
+    const std::string canon = fs::weakly_canonical(p, ec).string();
+    if (!seen.emplace(canon, p).second) {
+      refuse(p + ": given twice (also as " + seen[canon] + ")");
+    }
+  }
+  return out;
+}
+
+// Reads the case records of a shard into `results` (indexed by case), checking each case
+// belongs to the shard, has its seed, appears once, and that the end record closes the file.
+void read_cases(const ShardFile& s, std::uint64_t cases, std::uint64_t campaign_seed,
+                bool pass_kind, std::vector<CaseResult>& results,
+                std::vector<std::uint32_t>& owner) {
+  std::ifstream f(s.path, std::ios::binary);
+  std::string line;
+  std::getline(f, line);  // the header, read before
+  std::uint64_t lineno = 1, n = 0;
+  bool ended = false;
+  const std::string where = s.path + ":";
+  while (std::getline(f, line)) {
+    ++lineno;
+    const std::string at = where + std::to_string(lineno) + ": ";
+    if (ended) refuse(at + "data after the end record");
+    if (f.eof()) {
+      refuse(at + "truncated: the last line has no newline (the file was cut while written?)");
+    }
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const std::exception& ex) {
+      refuse(at + "not valid JSON (truncated or damaged shard file): " + ex.what());
+    }
+    if (j.contains("end")) {
+      const std::uint64_t declared = j.value("cases", static_cast<std::uint64_t>(-1));
+      if (declared != n) {
+        refuse(at + "the end record counts " + std::to_string(declared) + " cases, the file has " +
+               std::to_string(n));
+      }
+      ended = true;
+      continue;
+    }
+    CaseResult c;
+    try {
+      c = case_from(j);
+    } catch (const std::exception& ex) {
+      refuse(at + "bad case record: " + ex.what());
+    }
+    if (c.index >= cases) {
+      refuse(at + "case " + std::to_string(c.index) + " is outside the campaign's " +
+             std::to_string(cases) + " cases");
+    }
+    if (!in_shard(c.index, s.k, s.m)) {
+      refuse(at + "case " + std::to_string(c.index) + " does not belong to shard " +
+             std::to_string(s.k) + "/" + std::to_string(s.m) + " (case i is in shard i mod M + 1)");
+    }
+    if (c.seed != case_seed(campaign_seed, c.index)) {
+      refuse(at + "case " + std::to_string(c.index) + " has seed " + std::to_string(c.seed) +
+             ", the campaign's case seed is " + std::to_string(case_seed(campaign_seed, c.index)));
+    }
+    if (pass_kind && c.ran && c.tracks.size() < c.summary.passes.size()) {
+      refuse(at + "case " + std::to_string(c.index) + ": " + std::to_string(c.tracks.size()) +
+             " pass tracks for " + std::to_string(c.summary.passes.size()) + " passes");
+    }
+    if (owner[c.index] != 0) {
+      refuse(at + "case " + std::to_string(c.index) + " twice in the file");
+    }
+    owner[c.index] = s.k;
+    results[c.index] = std::move(c);
+    ++n;
+  }
+  if (!ended) {
+    refuse(s.path + ": truncated: no end record after " + std::to_string(n) +
+           " case records (the shard did not finish writing?)");
+  }
+  const std::uint64_t want = shard_size(cases, s.k, s.m);
+  if (n != want) {
+    refuse(s.path + ": " + std::to_string(n) + " case records, shard " + std::to_string(s.k) +
+           "/" + std::to_string(s.m) + " of " + std::to_string(cases) + " cases has " +
+           std::to_string(want));
+  }
+}
+
+int merge_impl(const MergeOptions& mo) {
+  const std::vector<std::string> paths = shard_paths(mo.inputs);
+  std::vector<ShardFile> shards;
+  for (const std::string& p : paths) {
+    shards.push_back(read_header(p));
+  }
+  const ShardFile& ref = shards.front();
+  const json& id = ref.header.at("campaign");
+  for (const ShardFile& s : shards) {
+    std::string va, vb;
+    const std::string field = first_difference(s.header.at("campaign"), id, "", &va, &vb);
+    if (!field.empty()) {
+      refuse(s.path + ": a shard of another campaign: " + field + " = " + va + ", but " + vb +
+             " in " + ref.path);
+    }
+    if (s.m != ref.m) {
+      refuse(s.path + ": shard " + std::to_string(s.k) + "/" + std::to_string(s.m) + ", but " +
+             ref.path + " is of " + std::to_string(ref.m) + " shards");
+    }
+  }
+  std::vector<const ShardFile*> by_k(ref.m + 1, nullptr);
+  for (const ShardFile& s : shards) {
+    if (by_k[s.k] != nullptr) {
+      refuse("shard " + std::to_string(s.k) + "/" + std::to_string(s.m) + " twice: " +
+             by_k[s.k]->path + " and " + s.path);
+    }
+    by_k[s.k] = &s;
+  }
+  std::string missing;
+  std::size_t n_missing = 0;
+  for (std::uint32_t k = 1; k <= ref.m; ++k) {
+    if (by_k[k] == nullptr) {
+      if (n_missing < 10) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+      ++n_missing;
+    }
+  }
+  if (n_missing > 0) {
+    refuse(std::to_string(n_missing) + " of " + std::to_string(ref.m) + " shards missing: " +
+           missing + (n_missing > 10 ? ", ..." : "") + " (no campaign-shard-K-of-" +
+           std::to_string(ref.m) + ".jsonl for them among the inputs; first shard read: " +
+           ref.path + ")");
+  }
+  // The reports' inputs, from the campaign's parameters.
+  ScenarioSpec base;
+  CampaignOptions opt;
+  Tally t;
+  try {
+    base.name = id.at("scenario").get<std::string>();
+    base.path = id.at("scenario_file").get<std::string>();
+    base.controller_config_path = id.at("controller_config_file").get<std::string>();
+    base.sim.duration_s = gd(id.at("duration_s"));
+    base.sim.psi_threshold_deg = gd(id.at("psi_threshold_deg"));
+    base.sim.target.elevation_mask_rad = gd(id.at("elevation_mask_rad"));
+    if (!parse_campaign_kind(id.at("campaign_kind").get<std::string>(), opt.kind)) {
+      refuse(ref.path + ":1: unknown campaign_kind " + id.at("campaign_kind").dump());
+    }
+    opt.cases = id.at("cases").get<std::uint64_t>();
+    opt.seed = id.at("campaign_seed").get<std::uint64_t>();
+    opt.duration_override_s = gd(id.at("duration_override_s"));
+    t.reorient = id.at("reorient").get<bool>();
+    t.deadline_s = gd(id.at("deadline_s"));
+    opt.deadline_s = t.deadline_s;
+    const json& R = id.at("ranges");
+    opt.ranges.rate_max_rad_s = gd(R.at("rate_max_rad_s"));
+    opt.ranges.inertia_spread = gd(R.at("inertia_spread"));
+    opt.ranges.inertia_products = gd(R.at("inertia_products"));
+    opt.ranges.noise_scale_max = gd(R.at("noise_scale_max"));
+    opt.ranges.torque_scale_min = gd(R.at("torque_scale_min"));
+    opt.ranges.torque_scale_max = gd(R.at("torque_scale_max"));
+    opt.ranges.station_lat_max_deg = gd(R.at("station_lat_max_deg"));
+    opt.ranges.antipodal_cone_deg = gd(R.at("antipodal_cone_deg"));
+    opt.ranges.randomize_attitude = R.at("random_attitude").get<bool>();
+    opt.ranges.randomize_target = R.at("random_target").get<bool>();
+    const json& P = id.at("pass");
+    opt.pass.altitude_min_km = gd(P.at("altitude_min_km"));
+    opt.pass.altitude_max_km = gd(P.at("altitude_max_km"));
+    opt.pass.eccentricity_max = gd(P.at("eccentricity_max"));
+    opt.pass.inclination_min_deg = gd(P.at("inclination_min_deg"));
+    opt.pass.inclination_max_deg = gd(P.at("inclination_max_deg"));
+    opt.pass.pre_aos_s = gd(P.at("pre_aos_s"));
+    opt.pass.post_los_s = gd(P.at("post_los_s"));
+    opt.pass.search_s = gd(P.at("search_s"));
+  } catch (const std::runtime_error&) {
+    throw;
+  } catch (const std::exception& ex) {
+    refuse(ref.path + ":1: bad campaign parameters in the header: " + ex.what());
+  }
+  if (opt.cases == 0 || opt.cases > 10000000ull) {
+    refuse(ref.path + ":1: campaign of " + std::to_string(opt.cases) + " cases (1..10000000)");
+  }
+  opt.out_dir = mo.out_dir;
+  if (opt.out_dir.empty()) {
+    std::error_code ec;
+    opt.out_dir = std::filesystem::is_directory(mo.inputs.front(), ec)
+                      ? mo.inputs.front()
+                      : std::filesystem::path(mo.inputs.front()).parent_path().string();
+    if (opt.out_dir.empty()) opt.out_dir = ".";
+  }
+  opt.plots = mo.plots;
+  opt.progress = mo.progress;
+  std::vector<CaseResult> results(opt.cases);
+  std::vector<std::uint32_t> owner(opt.cases, 0);  // the shard a case was read from
+  RunInfo ri;
+  ri.jobs = 0;
+  ri.shards = json::array();
+  for (std::uint32_t k = 1; k <= ref.m; ++k) {
+    const ShardFile& s = *by_k[k];
+    read_cases(s, opt.cases, opt.seed, opt.kind == CampaignKind::kPasses, results, owner);
+    opt.max_wall_s = std::max(k == 1 ? 0.0 : opt.max_wall_s, s.header.value("max_wall_s", 0.0));
+    const unsigned jobs = s.header.value("jobs", 1u);
+    const double wall = s.header.value("wall_s", 0.0);
+    ri.jobs += jobs;
+    ri.wall_s = std::max(ri.wall_s, wall);
+    ri.wall_stopped = ri.wall_stopped || s.header.value("wall_stopped", false);
+    ri.shards.push_back({{"shard", s.k},
+                         {"file", s.path},
+                         {"host", s.header.value("host", std::string())},
+                         {"jobs", jobs},
+                         {"cases", s.header.value("case_count", 0ull)},
+                         {"wall_s", wall}});
+  }
+  if (opt.progress) {
+    std::printf("merged %u shards of campaign %s (%llu cases); the shards' wall time is "
+                "campaign_run.json's merged_shards, the longest shown below\n",
+                ref.m, base.name.c_str(), static_cast<unsigned long long>(opt.cases));
+  }
+  return opt.kind == CampaignKind::kPasses ? finish_passes(base, opt, results, ri)
+                                           : finish_stabilize(base, opt, results, t, ri);
 }
 
 }  // namespace
+
+bool parse_shard(const std::string& s, std::uint32_t& k, std::uint32_t& m, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) {
+      *error = "--shard " + s + ": " + why;
+    }
+    return false;
+  };
+  const std::size_t slash = s.find('/');
+  auto number = [](const std::string& t, std::uint64_t& v) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) {
+      return false;
+    }
+    v = std::stoull(t);
+    return true;
+  };
+  std::uint64_t kk = 0, mm = 0;
+  if (slash == std::string::npos || !number(s.substr(0, slash), kk) ||
+      !number(s.substr(slash + 1), mm)) {
+    return fail("expected K/M, two whole numbers (shard K of M, K from 1), e.g. 3/8");
+  }
+  if (mm < 1 || mm > kMaxShards) {
+    return fail("M must be 1.." + std::to_string(kMaxShards));
+  }
+  if (kk < 1 || kk > mm) {
+    return fail("K must be 1.." + std::to_string(mm) +
+                " (1-based: Slurm's SLURM_ARRAY_TASK_ID with --array=1-M)");
+  }
+  k = static_cast<std::uint32_t>(kk);
+  m = static_cast<std::uint32_t>(mm);
+  return true;
+}
+
+std::uint64_t shard_size(std::uint64_t n, std::uint32_t k, std::uint32_t m) {
+  // Cases k − 1, k − 1 + m, ... below n.
+  return n > k - 1 ? (n - k) / m + 1 : 0;
+}
+
+std::string shard_file_name(std::uint32_t k, std::uint32_t m) {
+  return "campaign-shard-" + std::to_string(k) + "-of-" + std::to_string(m) + ".jsonl";
+}
 
 int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
   std::string why;
@@ -1481,32 +2214,49 @@ int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt) {
     std::fprintf(stderr, "acs_sim: %s\n", why.c_str());
     return 2;
   }
-  if (opt.kind == CampaignKind::kPasses) {
-    return run_pass_campaign(base, opt);
-  }
-  Tally t;
-  t.reorient = has_reorient(base);
-  t.deadline_s = opt.deadline_s > 0.0 ? opt.deadline_s : base.sim.duration_s;
-  if (t.deadline_s > base.sim.duration_s) {
-    std::fprintf(stderr, "acs_sim: --campaign-deadline %g s is after the end of the run (%g s)\n",
-                 t.deadline_s, base.sim.duration_s);
+  const bool passes = opt.kind == CampaignKind::kPasses;
+  if (passes && (!opt.pass.validate(&why) || !check_pass_base(base, opt.pass, &why))) {
+    std::fprintf(stderr, "acs_sim: %s\n", why.c_str());
     return 2;
   }
-  t.jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<CaseResult> results(opt.cases);
-  t.wall_s = run_cases(base, opt, t.jobs, results);
-  classify(results, opt, base.sim.psi_threshold_deg, t);
+  Tally t;
+  if (!passes) {
+    t.reorient = has_reorient(base);
+    t.deadline_s = opt.deadline_s > 0.0 ? opt.deadline_s : base.sim.duration_s;
+    if (t.deadline_s > base.sim.duration_s) {
+      std::fprintf(stderr, "acs_sim: --campaign-deadline %g s is after the end of the run (%g s)\n",
+                   t.deadline_s, base.sim.duration_s);
+      return 2;
+    }
+  }
+  if (opt.shards > 0 && (opt.shard < 1 || opt.shard > opt.shards)) {
+    std::fprintf(stderr, "acs_sim: --shard %u/%u: K must be 1..M\n", opt.shard, opt.shards);
+    return 2;
+  }
+  std::vector<std::uint64_t> indices;
+  for (std::uint64_t k = 0; k < opt.cases; ++k) {
+    if (opt.shards == 0 || in_shard(k, opt.shard, opt.shards)) {
+      indices.push_back(k);
+    }
+  }
+  RunInfo ri;
+  ri.jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<CaseResult> results;
+  ri.wall_s = run_cases(base, opt, ri.jobs, indices, results);
+  ri.wall_stopped = ri.wall_s > opt.max_wall_s;
+  if (opt.shards > 0) {
+    return write_shard(base, opt, t, results, ri);
+  }
+  return passes ? finish_passes(base, opt, results, ri) : finish_stabilize(base, opt, results, t, ri);
+}
 
-  if (!create_out_dir(opt.out_dir)) {
-    return 1;
+int merge_campaign(const MergeOptions& m) {
+  try {
+    return merge_impl(m);
+  } catch (const std::runtime_error& ex) {
+    std::fprintf(stderr, "acs_sim: --merge-campaign: %s\n", ex.what());
+    return 2;
   }
-  write_case_table(opt.out_dir + "/campaign.csv", results);
-  write_report(opt.out_dir + "/campaign.json", base, opt, results, t);
-  if (opt.plots && !t.settle.empty()) {
-    plot_settle_times(base, opt, t);
-  }
-  print_table(base, opt, t);
-  return exit_code(base, opt, t.wall_s, t.passed == t.counted && t.errors == 0);
 }
 
 }  // namespace acs::sim::app

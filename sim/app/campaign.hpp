@@ -90,7 +90,24 @@ struct CampaignOptions {
   double max_wall_s = 3600.0;          // --max-wall-s: cases not finished by then are errors
   CampaignRanges ranges{};
   PassRanges pass{};
+  // --shard K/M (0/0: the whole campaign): run only the cases of shard K (1-based) of M and
+  // write their per-case results to out_dir/shard_file_name(K, M) instead of the report.
+  std::uint32_t shard = 0;
+  std::uint32_t shards = 0;
 };
+
+// Sharding (--shard K/M, --merge-campaign; docs/campaigns.md "Campaigns on a cluster"): case
+// i (0-based, the same seeds as the single run) belongs to shard (i mod M) + 1; K is 1-based
+// (Slurm's --array=1-M task id). A shard with no case (M > N) is valid and writes a file
+// with no case record.
+inline constexpr std::uint32_t kMaxShards = 1000000;
+// "K/M" with 1 <= K <= M <= kMaxShards; false + reason.
+bool parse_shard(const std::string& s, std::uint32_t& k, std::uint32_t& m, std::string* error);
+inline bool in_shard(std::uint64_t i, std::uint32_t k, std::uint32_t m) { return i % m == k - 1; }
+// The number of the N cases in shard K of M.
+std::uint64_t shard_size(std::uint64_t n, std::uint32_t k, std::uint32_t m);
+// "campaign-shard-K-of-M.jsonl".
+std::string shard_file_name(std::uint32_t k, std::uint32_t m);
 
 // What one case drew (the report's per-case columns).
 struct CaseDraw {
@@ -138,6 +155,22 @@ std::string rerun_command(const ScenarioSpec& base, const CampaignOptions& opt, 
 // Runs the campaign, writes campaign.json, campaign.csv and a histogram (stabilize:
 // settle_hist.png, passes: pass_psi_hist.png; gnuplot) into out_dir and prints a short table.
 // Returns 0 if every case counted against the aim passed, 1 if any failed, 2 on bad options.
+// With opt.shards > 0, runs only the shard's cases and writes the shard file (0 when it was
+// written, whatever the cases' results: the merge judges the campaign; 1 if it could not be).
 int run_campaign(const ScenarioSpec& base, const CampaignOptions& opt);
+
+// acs_sim --merge-campaign INPUT...: every INPUT a directory (its campaign-shard-*-of-*.jsonl
+// files) or a shard file. Checks that the shards are of one campaign (the same parameters),
+// each shard 1..M exactly once and complete, every case once with its seed, then writes
+// campaign.json, campaign.csv (equal, byte for byte, to the single-process run's) and the
+// histogram into out_dir (empty: the first INPUT directory). Returns the single run's exit
+// code (0 / 1), 2 for shards it refuses (one line on stderr naming the file and the reason).
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out_dir;
+  bool progress = true;
+  bool plots = true;
+};
+int merge_campaign(const MergeOptions& m);
 
 }  // namespace acs::sim::app

@@ -20,6 +20,14 @@ int main(int argc, char** argv) {
   if (prc >= 0) {
     return prc;
   }
+  if (o.merge()) {
+    MergeOptions m;
+    m.inputs = o.merge_inputs;
+    m.out_dir = o.out_dir;
+    m.progress = !o.quiet;
+    m.plots = !o.no_plots;
+    return merge_campaign(m);
+  }
   acs::sim::ScenarioSpec spec;
   std::string error;
   if (!acs::sim::load_scenario(o.scenario_path, spec, error)) {

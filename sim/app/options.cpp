@@ -37,6 +37,17 @@ void add_campaign_options(CLI::App& app, Options& o) {
                  "with the kind and the same non-default campaign options (the report's rerun "
                  "command has them)")
       ->group(g)->type_name("SEED");
+  app.add_option("--shard", o.shard,
+                 "With --campaign N: run only the cases of shard K of M (case i, 0-based, is in "
+                 "shard i mod M + 1; K from 1, e.g. SLURM_ARRAY_TASK_ID) and write "
+                 "campaign-shard-K-of-M.jsonl into --out instead of the report (merge the shards "
+                 "with --merge-campaign; docs/campaigns.md)")
+      ->group(g)->type_name("K/M");
+  app.add_option("--merge-campaign", o.merge_inputs,
+                 "Merge the shard files in these directories (or these shard files) into "
+                 "campaign.json, campaign.csv and the histogram, as the single run writes them; "
+                 "into --out (default: the first directory). No --scenario: the shards name it")
+      ->group(g)->type_name("DIR")->expected(1, -1);
   app.add_option("--campaign-rate-max", r.rate_max_rad_s, "Initial rate |w0| uniform in [0, X] rad/s")
       ->group(g)->capture_default_str();
   app.add_option("--campaign-inertia-spread", r.inertia_spread,
@@ -101,7 +112,7 @@ const char* const kCampaignOnly[] = {
     "--campaign-inertia-spread", "--campaign-inertia-products", "--campaign-noise-scale",
     "--campaign-torque-scale-min", "--campaign-torque-scale-max", "--campaign-lat-max",
     "--campaign-antipodal-cone", "--campaign-fixed-attitude", "--campaign-fixed-target",
-    "--campaign-kind"};
+    "--campaign-kind", "--shard"};
 
 std::string join_names(const std::vector<std::string>& v) {
   std::string s;
@@ -124,8 +135,8 @@ int parse_options(int argc, char** argv, Options& o) {
   app.set_version_flag("--version", std::string("acs_sim ") + acs::build_description(),
                        "Print the version (and the git description of the build) and exit");
   app.add_option("--scenario", o.scenario_path,
-                 "Scenario file (TOML), e.g. config/scenarios/example1.toml")
-      ->required()
+                 "Scenario file (TOML), e.g. config/scenarios/example1.toml (required, except "
+                 "with --merge-campaign)")
       ->type_name("FILE");
   CLI::Option* duration_opt =
       app.add_option("--duration", o.duration_s,
@@ -213,6 +224,28 @@ int parse_options(int argc, char** argv, Options& o) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadInput;
+  }
+  if (!o.merge_inputs.empty()) {
+    // A merge reads only the shards: every option but the outputs' is refused.
+    std::vector<std::string> other;
+    for (const CLI::Option* opt : app.get_options()) {
+      const std::string n = opt->get_name();
+      if (opt->count() > 0 && n != "--merge-campaign" && n != "--out" && n != "--quiet" &&
+          n != "--no-plots") {
+        other.push_back(n);
+      }
+    }
+    if (!other.empty()) {
+      std::fprintf(stderr, "acs_sim: --merge-campaign: %s: not with a merge (the shard files "
+                           "hold the campaign; only --out, --quiet and --no-plots apply)\n",
+                   join_names(other).c_str());
+      return kExitBadInput;
+    }
+    return -1;
+  }
+  if (o.scenario_path.empty()) {
+    std::fprintf(stderr, "--scenario is required\nRun with --help for more information.\n");
+    return kExitBadInput;
   }
   o.duration_given = duration_opt->count() > 0;
   o.seed_given = seed_opt->count() > 0;
@@ -303,6 +336,13 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
     c.progress = !o.quiet;
     c.plots = !o.no_plots;
     c.max_wall_s = o.max_wall_s;
+    std::string why;
+    if (!o.shard.empty() && !parse_shard(o.shard, c.shard, c.shards, &why)) {
+      return fail(why);
+    }
+  }
+  if (o.case_seed != 0 && !o.shard.empty()) {
+    return fail("--shard: only with --campaign N (a --case-seed rerun is one case)");
   }
   if (o.case_seed != 0) {
     ScenarioSpec one;

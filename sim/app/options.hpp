@@ -46,11 +46,14 @@ struct Options {
   bool fixed_attitude = false;
   bool fixed_target = false;
   std::string campaign_kind = "stabilize";        // --campaign-kind
+  std::string shard;                              // --shard K/M (with --campaign)
+  std::vector<std::string> merge_inputs;          // --merge-campaign DIR|FILE...
   std::vector<std::string> campaign_options_given;  // every --campaign-* option on the line
   std::vector<std::string> pass_options_given;      // those only for --campaign-kind passes
   std::vector<std::string> stabilize_options_given; // those only for --campaign-kind stabilize
 
   bool dds() const { return controller != "in-process"; }
+  bool merge() const { return !merge_inputs.empty(); }
 };
 
 // Parses argv. Returns -1 to go on, else the exit code (help: 0; a bad option: 2, after

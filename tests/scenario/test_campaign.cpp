@@ -456,4 +456,290 @@ TEST(Campaign, PassKindWithoutAnyPassIsAnErrorPerCase) {
   }
 }
 
+
+// ------------------------------------------------------------------------------------------
+// Shards and their merge (--shard K/M, --merge-campaign; docs/campaigns.md "Campaigns on a
+// cluster"): the merged campaign.json and campaign.csv equal the single-process run's, byte
+// for byte; shards of another campaign, missing, duplicated or damaged are refused by name.
+
+std::vector<std::string> scenario_args(const std::string& scenario, unsigned long long cases,
+                                       const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> a = {"--scenario", kSource + "/config/scenarios/" + scenario,
+                                "--campaign", std::to_string(cases), "--quiet", "--no-plots"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// Runs shard k of m of the campaign `args` into dir (exit code).
+int run_shard(const std::vector<std::string>& args, unsigned k, unsigned m, const fs::path& dir,
+              const fs::path& log, const std::string& jobs = "1") {
+  std::vector<std::string> a = args;
+  a.insert(a.end(), {"--shard", std::to_string(k) + "/" + std::to_string(m), "--jobs", jobs,
+                     "--out", dir.string()});
+  return run(a, log);
+}
+
+int merge(const std::vector<std::string>& inputs, const fs::path& out, const fs::path& log,
+          bool plots = false) {
+  std::vector<std::string> a = {"--merge-campaign"};
+  a.insert(a.end(), inputs.begin(), inputs.end());
+  a.insert(a.end(), {"--out", out.string(), "--quiet"});
+  if (!plots) a.push_back("--no-plots");
+  return run(a, log);
+}
+
+std::string shard_name(unsigned k, unsigned m) {
+  return "campaign-shard-" + std::to_string(k) + "-of-" + std::to_string(m) + ".jsonl";
+}
+
+struct Sharded {
+  fs::path single, shards;
+  int single_rc = -1, merge_rc = -1;
+  std::string merge_log;
+};
+
+// The campaign in one process (2 threads) and in m shards (1 thread each, shard 1 with 2),
+// merged into the shards' directory.
+Sharded sharded(const fs::path& d, const std::vector<std::string>& args, unsigned m,
+                bool plots = false) {
+  Sharded s;
+  s.single = d / "single";
+  s.shards = d / "shards";
+  std::vector<std::string> a = args;
+  a.insert(a.end(), {"--jobs", "2", "--out", s.single.string()});
+  s.single_rc = run(a, d / "single.log");
+  for (unsigned k = 1; k <= m; ++k) {
+    const fs::path log = d / ("shard" + std::to_string(k) + ".log");
+    EXPECT_EQ(run_shard(args, k, m, s.shards, log, k == 1 ? "2" : "1"), 0) << slurp(log);
+  }
+  s.merge_rc = merge({s.shards.string()}, s.shards, d / "merge.log", plots);
+  s.merge_log = slurp(d / "merge.log");
+  return s;
+}
+
+void expect_same_report(const Sharded& s) {
+  for (const char* f : {"campaign.json", "campaign.csv"}) {
+    const std::string a = slurp(s.single / f), b = slurp(s.shards / f);
+    ASSERT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << " of the merge differs from the single run's (" << a.size()
+                        << " and " << b.size() << " bytes)\n" << s.merge_log;
+  }
+  EXPECT_EQ(s.merge_rc, s.single_rc) << s.merge_log;
+  // The run's wall time, threads and host are in campaign_run.json, not in campaign.json.
+  EXPECT_EQ(slurp(s.single / "campaign.json").find("wall_s"), std::string::npos);
+  const json run_single = json::parse(slurp(s.single / "campaign_run.json"));
+  EXPECT_TRUE(run_single.contains("wall_s"));
+  const json run_merged = json::parse(slurp(s.shards / "campaign_run.json"));
+  EXPECT_TRUE(run_merged.contains("merged_shards"));
+}
+
+TEST(CampaignShards, MergeEqualsTheSingleRunByteForByte) {
+  {  // stabilize (the paper's law), with the histogram drawn by the merge
+    const fs::path d = temp_dir("shards_example1");
+    const Sharded s = sharded(d, scenario_args("example1.toml", 41), 4, true);
+    ASSERT_NO_FATAL_FAILURE(expect_same_report(s));
+    EXPECT_TRUE(fs::exists(s.shards / "settle_hist.png")) << slurp(s.shards / "gnuplot.log");
+    // Membership: case i in shard i mod M + 1 (41 cases: 11, 10, 10, 10).
+    const std::string s1 = slurp(s.shards / shard_name(1, 4));
+    EXPECT_NE(s1.find("\"case\":40,"), std::string::npos);
+    EXPECT_NE(s1.find("\"case\":4,"), std::string::npos);
+    EXPECT_EQ(s1.find("\"case\":1,"), std::string::npos);
+  }
+  {  // reorientation (Theorem 2)
+    const fs::path d = temp_dir("shards_example2");
+    ASSERT_NO_FATAL_FAILURE(expect_same_report(sharded(d, scenario_args("example2.toml", 15), 3)));
+  }
+  {  // ground-station passes
+    const fs::path d = temp_dir("shards_passes");
+    ASSERT_NO_FATAL_FAILURE(expect_same_report(
+        sharded(d, scenario_args(kPassScenario, 24, {"--campaign-kind", "passes"}), 4)));
+  }
+  {  // cases that fail to run (exit 1 from both)
+    const fs::path d = temp_dir("shards_errors");
+    const Sharded s = sharded(d, scenario_args(kPassScenario, 3, {"--campaign-kind", "passes",
+                                                  "--campaign-fixed-target",
+                                                  "--campaign-inclination-max-deg", "10"}), 2);
+    EXPECT_EQ(s.single_rc, 1);
+    ASSERT_NO_FATAL_FAILURE(expect_same_report(s));
+  }
+  {  // more shards than cases: the empty shards are files without a case record
+    const fs::path d = temp_dir("shards_empty");
+    const Sharded s = sharded(d, scenario_args("example1.toml", 3, {"--campaign-seed", "77"}), 5);
+    ASSERT_NO_FATAL_FAILURE(expect_same_report(s));
+    const std::string empty = slurp(s.shards / shard_name(5, 5));
+    EXPECT_EQ(std::count(empty.begin(), empty.end(), '\n'), 2) << empty;  // header, end record
+  }
+}
+
+std::vector<std::string> lines_of(const fs::path& p) {
+  std::vector<std::string> v;
+  std::istringstream in(slurp(p));
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+void write_lines(const fs::path& p, const std::vector<std::string>& v) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  for (const std::string& l : v) f << l << '\n';
+}
+
+// The comparison can fail: a shard whose one number was changed merges (it is a valid shard)
+// into a campaign.csv that differs from the single run's.
+TEST(CampaignShards, DoctoredShardMakesTheComparisonFail) {
+  const fs::path d = temp_dir("shards_doctored");
+  const std::vector<std::string> args = scenario_args("example1.toml", 8);
+  Sharded s = sharded(d, args, 2);
+  ASSERT_NO_FATAL_FAILURE(expect_same_report(s));
+  std::vector<std::string> v = lines_of(s.shards / shard_name(2, 2));
+  ASSERT_GE(v.size(), 3u);
+  json c = json::parse(v[1]);
+  c["summary"]["psi_final_deg"] = c["summary"]["psi_final_deg"].get<double>() * 1.001;
+  v[1] = c.dump();
+  write_lines(s.shards / shard_name(2, 2), v);
+  ASSERT_EQ(merge({s.shards.string()}, s.shards, d / "merge2.log"), 0) << slurp(d / "merge2.log");
+  EXPECT_NE(slurp(s.single / "campaign.csv"), slurp(s.shards / "campaign.csv"));
+  EXPECT_NE(slurp(s.single / "campaign.json"), slurp(s.shards / "campaign.json"));
+}
+
+TEST(CampaignShards, MergeRefusesBadShards) {
+  const fs::path d = temp_dir("shards_bad");
+  const std::vector<std::string> args = scenario_args("example1.toml", 9, {"--campaign-seed", "5"});
+  const fs::path good = d / "good";
+  for (unsigned k = 1; k <= 3; ++k) {
+    ASSERT_EQ(run_shard(args, k, 3, good, d / "good.log"), 0) << slurp(d / "good.log");
+  }
+  // (exit 1: one of these 9 cases does not settle; the merge is the campaign's verdict)
+  ASSERT_EQ(merge({good.string()}, d / "merged", d / "merged.log"), 1) << slurp(d / "merged.log");
+  int n = 0;
+  // A copy of the good shards with shard `k` replaced by what `change` leaves in `dir`.
+  auto variant = [&](const std::string& name) {
+    const fs::path v = d / name;
+    fs::create_directories(v);
+    for (unsigned k = 1; k <= 3; ++k) {
+      fs::copy_file(good / shard_name(k, 3), v / shard_name(k, 3));
+    }
+    return v;
+  };
+  auto expect_refused = [&](const std::vector<std::string>& inputs, const std::string& what,
+                            const std::vector<std::string>& messages) {
+    const fs::path log = d / ("refused" + std::to_string(n++) + ".log");
+    EXPECT_EQ(merge(inputs, d / ("out" + std::to_string(n)), log), 2) << what << ": " << slurp(log);
+    for (const std::string& m : messages) {
+      EXPECT_NE(slurp(log).find(m), std::string::npos) << what << ": '" << m << "' not in: " << slurp(log);
+    }
+    EXPECT_FALSE(fs::exists(d / ("out" + std::to_string(n)) / "campaign.json")) << what;
+  };
+  // Shards of other campaigns: a different seed, N, scenario, kind or M, named by field.
+  struct Other {
+    std::string name;
+    std::vector<std::string> args;
+    unsigned m;
+    std::string field;
+  };
+  const std::vector<Other> others = {
+      {"seed", scenario_args("example1.toml", 9, {"--campaign-seed", "6"}), 3, "campaign_seed = 6"},
+      {"cases", scenario_args("example1.toml", 10, {"--campaign-seed", "5"}), 3, "cases = 10"},
+      {"scenario", scenario_args("example1-lyapunov.toml", 9, {"--campaign-seed", "5"}), 3,
+       "scenario = \"example1-lyapunov\""},
+      {"range", scenario_args("example1.toml", 9, {"--campaign-seed", "5", "--campaign-noise-scale", "1"}),
+       3, "ranges.noise_scale_max = 1.0"},
+      {"kind", scenario_args(kPassScenario, 9, {"--campaign-seed", "5", "--campaign-kind", "passes"}),
+       3, "campaign_kind = \"passes\""},
+      {"shards", args, 4, "shards = 4"},
+  };
+  for (const Other& o : others) {
+    const fs::path v = variant("other_" + o.name);
+    fs::remove(v / shard_name(2, 3));
+    ASSERT_EQ(run_shard(o.args, 2, o.m, v, d / "other.log"), 0) << slurp(d / "other.log");
+    expect_refused({v.string()}, "another campaign: " + o.name,
+                   {shard_name(2, o.m), "a shard of another campaign", o.field});
+  }
+  {  // missing
+    const fs::path v = variant("missing");
+    fs::remove(v / shard_name(2, 3));
+    expect_refused({v.string()}, "missing", {"1 of 3 shards missing: 2"});
+  }
+  {  // duplicated: the same shard in two directories
+    const fs::path v = variant("dup");
+    const fs::path w = d / "dup2";
+    fs::create_directories(w);
+    fs::copy_file(good / shard_name(3, 3), w / shard_name(3, 3));
+    expect_refused({v.string(), w.string()}, "duplicated", {"shard 3/3 twice", shard_name(3, 3)});
+    expect_refused({v.string(), v.string()}, "directory twice", {"given twice"});
+  }
+  {  // truncated inside a record, and at a line end before the end record
+    const fs::path v = variant("cut");
+    const std::string whole = slurp(v / shard_name(1, 3));
+    std::ofstream(v / shard_name(1, 3), std::ios::binary | std::ios::trunc)
+        << whole.substr(0, whole.size() * 2 / 3);
+    expect_refused({v.string()}, "truncated in a record", {shard_name(1, 3), "truncated"});
+    std::vector<std::string> lines = lines_of(good / shard_name(1, 3));
+    lines.pop_back();
+    write_lines(v / shard_name(1, 3), lines);
+    expect_refused({v.string()}, "truncated at a line", {shard_name(1, 3), "truncated: no end record"});
+  }
+  {  // a case record with another seed, a case outside its shard, a case twice
+    const fs::path v = variant("seed");
+    std::vector<std::string> lines = lines_of(good / shard_name(1, 3));
+    json c = json::parse(lines[1]);
+    c["seed"] = c["seed"].get<std::uint64_t>() + 1;
+    lines[1] = c.dump();
+    write_lines(v / shard_name(1, 3), lines);
+    expect_refused({v.string()}, "seed", {shard_name(1, 3) + ":2:", "has seed"});
+    lines = lines_of(good / shard_name(1, 3));
+    c = json::parse(lines[1]);
+    c["case"] = 1;
+    lines[1] = c.dump();
+    write_lines(v / shard_name(1, 3), lines);
+    expect_refused({v.string()}, "outside its shard", {"does not belong to shard 1/3"});
+    lines = lines_of(good / shard_name(1, 3));
+    lines.insert(lines.begin() + 2, lines[1]);
+    write_lines(v / shard_name(1, 3), lines);
+    expect_refused({v.string()}, "case twice", {"case 0 twice"});
+  }
+  {  // not shard files
+    const fs::path v = d / "none";
+    fs::create_directories(v);
+    std::ofstream(v / "notes.txt") << "x\n";
+    expect_refused({v.string()}, "no shard files", {"no shard files"});
+    std::ofstream(v / shard_name(1, 1)) << "{\"format\": \"something else\"}\n";
+    expect_refused({v.string()}, "another format", {"not an acs_sim campaign shard file"});
+    expect_refused({(d / "nowhere").string()}, "no such directory", {"no such shard file or directory"});
+  }
+}
+
+TEST(CampaignShards, ShardAndMergeOptionsAreChecked) {
+  const fs::path d = temp_dir("shards_options");
+  const std::string sc = kSource + "/config/scenarios/example1.toml";
+  struct Bad {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Bad> bad = {
+      {{"--scenario", sc, "--campaign", "4", "--shard", "0/4"}, "--shard 0/4: K must be 1..4"},
+      {{"--scenario", sc, "--campaign", "4", "--shard", "5/4"}, "--shard 5/4: K must be 1..4"},
+      {{"--scenario", sc, "--campaign", "4", "--shard", "1/0"}, "--shard 1/0: M must be"},
+      {{"--scenario", sc, "--campaign", "4", "--shard", "3"}, "--shard 3: expected K/M"},
+      {{"--scenario", sc, "--campaign", "4", "--shard", "a/4"}, "--shard a/4: expected K/M"},
+      {{"--scenario", sc, "--campaign", "4", "--shard", "-1/4"}, "expected K/M"},
+      {{"--scenario", sc, "--shard", "1/4"}, "need --campaign N"},
+      {{"--scenario", sc, "--case-seed", "7", "--shard", "1/4"}, "--shard: only with --campaign N"},
+      {{"--merge-campaign", d.string(), "--scenario", sc}, "--scenario: not with a merge"},
+      {{"--merge-campaign", d.string(), "--campaign", "4"}, "--campaign: not with a merge"},
+      {{"--out", d.string()}, "--scenario is required"},
+  };
+  int i = 0;
+  for (const Bad& b : bad) {
+    std::vector<std::string> args = b.args;
+    if (std::find(args.begin(), args.end(), "--out") == args.end() &&
+        std::find(args.begin(), args.end(), "--merge-campaign") == args.end()) {
+      args.insert(args.end(), {"--out", (d / ("o" + std::to_string(i))).string()});
+    }
+    const fs::path log = d / ("bad" + std::to_string(i++) + ".log");
+    EXPECT_EQ(run(args, log), 2) << slurp(log);
+    EXPECT_NE(slurp(log).find(b.message), std::string::npos) << b.message << " not in: " << slurp(log);
+    EXPECT_FALSE(fs::exists(d / ("o" + std::to_string(i - 1))));
+  }
+}
+
 }  // namespace
