@@ -26,6 +26,7 @@
 
 #include "acs/guidance.hpp"
 #include "acs/pass_predictor.hpp"
+#include "acs/quaternion.hpp"
 #include "acs/reorientation.hpp"
 #include "acs/stabilization.hpp"
 #include "acs/status.hpp"
@@ -270,18 +271,33 @@ class Controller {
     bool attitude_propagated = false;
     Vec3 r_G_m = Vec3::Zero();
     Vec3 v_G_m_s = Vec3::Zero();
+    double r_G_norm_m = 0.0;            // ‖r_G_m‖ (nav_ok)
+    bool nav_propagated = false;        // r_G_m, v_G_m_s brought forward from the fix's time
     Status first_error = Status::kOk;
+  };
+  // Ground station: the line of sight of a step's navigation, shared by the visibility and
+  // the guidance. ok: los_G = r_G − s_G finite with range_m = ‖los_G‖ >= min_range_m.
+  struct LineOfSight {
+    bool ok = false;
+    Vec3 los_G = Vec3::Zero();
+    double range_m = 0.0;
   };
 
   void reset_state() noexcept;
   void apply_stream_resume(double t_s) noexcept;
+  // s: freshly constructed (every field at its default).
   void sanitize(const ControllerInputs& in, Sanitized& s) noexcept;
-  Status pointing_state(const Sanitized& s, VectorState& vs, double& range_m) const noexcept;
+  void line_of_sight(const Sanitized& s, LineOfSight& los) const noexcept;
+  Status pointing_state(const Sanitized& s, const LineOfSight& los, VectorState& vs,
+                        double& range_m) const noexcept;
   Status start_plan(double t_s, const VectorState& vs) noexcept;
   Vec3 safe_torque(const Sanitized& s) const noexcept;
   // The goal of the stabilization law: goal_B, or the antipodal escape goal near −goal_B.
-  Vec3 stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
-  Vec3 stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept;
+  // goal_args: angle_args(vs.q_B, goal_B), for the step's psi.
+  Vec3 stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st,
+                      AngleArgs& goal_args) noexcept;
+  Vec3 stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st,
+                    AngleArgs& goal_args) noexcept;
   // The pass policy: the phase of this step and, for kHold/kPreposition, vs replaced by the
   // held inertial direction's state. vs holds the station's state on entry.
   Status pass_guidance(const Sanitized& s, bool visible, VectorState& vs) noexcept;
@@ -290,6 +306,10 @@ class Controller {
 
   ControllerParams p_{};
   Mat3 J_inv_B_ = Mat3::Identity();
+  // J_B in principal axes (every off-diagonal element zero): the step's products by J_B
+  // through J_diag_B_, without the zeros (the same results).
+  bool J_is_diagonal_ = true;
+  Diag3 J_diag_B_{Vec3::Ones()};
   Vec3 s_G_ = Vec3::Zero();
   Vec3 up_G_ = Vec3::UnitZ();           // the station's geodetic up
   bool configured_ = false;

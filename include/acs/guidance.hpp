@@ -48,6 +48,13 @@ Status station_visibility(const Vec3& s_G, const Vec3& up_G, const Vec3& r_G, co
                           double elevation_mask_rad, double min_range_m,
                           StationVisibility& out) noexcept;
 
+// station_visibility() past its checks, for a caller that has them already (the controller,
+// which shares the line of sight with ground_station_guidance_of_finite()): los_G = r_G − s_G
+// finite with range_m = ‖los_G‖ >= min_range_m, up_G and v_G finite. Always succeeds.
+void station_visibility_of_los(const Vec3& up_G, const Vec3& los_G, double range_m,
+                               const Vec3& v_G, double elevation_mask_rad,
+                               StationVisibility& out) noexcept;
+
 struct GuidanceOutput {
   Quat lambda_RB = Quat::Identity();
   ReferenceFrameMotion frame{};
@@ -64,5 +71,12 @@ void inertial_guidance(const Vec3& q_I, const Quat& lambda_IB, GuidanceOutput& o
 Status ground_station_guidance(const Vec3& s_G, const Vec3& r_G, const Vec3& v_G, double t_s,
                                const EarthModel& earth, const Quat& lambda_IB,
                                double min_range_m, GuidanceOutput& out) noexcept;
+
+// ground_station_guidance() past its checks (the same results and statuses): xi_G = s_G − r_G
+// with range_m = ‖xi_G‖ >= min_range_m, r_m = ‖r_G‖ >= 1 km, every input finite.
+Status ground_station_guidance_of_finite(const Vec3& xi_G, double range_m, const Vec3& r_G,
+                                         double r_m, const Vec3& v_G, double t_s,
+                                         const EarthModel& earth, const Quat& lambda_IB,
+                                         GuidanceOutput& out) noexcept;
 
 }  // namespace acs

@@ -44,6 +44,10 @@ Vec3 lyapunov_error_acceleration(const Vec3& q_B, const Vec3& omega_err_B, const
 Vec3 lyapunov_pointing_torque(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s,
                               const Vec3& a_B, const PdGains& gains,
                               double spin_damping_per_s) noexcept;
+// The same for an inertia tensor in principal axes (J_B diagonal), the same results.
+Vec3 lyapunov_pointing_torque(const Diag3& J_B, const Vec3& omega_BI_B, const VectorState& s,
+                              const Vec3& a_B, const PdGains& gains,
+                              double spin_damping_per_s) noexcept;
 
 // V = k̄1 (1 − a_Bᵀ q_B) + ½ ‖P ω_err‖² with k̄1 the mean of k1 (for tests and telemetry).
 double lyapunov_function(const Vec3& q_B, const Vec3& omega_err_B, const Vec3& a_B,

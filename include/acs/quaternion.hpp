@@ -55,6 +55,8 @@ bool all_finite(const Vec3& a, const Vec3& b, const Vec3& c) noexcept;  // all t
 // Angle between two unit vectors (rad) as atan2(‖a×b‖, a·b): accurate near 0 and π, where
 // acos loses digits, and never outside [0, π]. A non-finite input (or an overflow) gives π,
 // the worst case, so a bad value never reads as "pointed".
+// The atan2 is the core's own (fdlibm's algorithm, quaternion.cpp; no libm call): within
+// 2 ulp of glibc's atan2.
 double angle_between(const Vec3& a_unit, const Vec3& b_unit) noexcept;
 
 // The side of a threshold in [π/2, π) the angle between two unit vectors lies on, without
@@ -64,5 +66,15 @@ double angle_between(const Vec3& a_unit, const Vec3& b_unit) noexcept;
 // loosest), an input or the threshold not finite.
 // A nonzero answer is the one angle_between() would give.
 int angle_side(const Vec3& a_unit, const Vec3& b_unit, double threshold_rad) noexcept;
+
+// s = ‖a×b‖ (>= 0) and c = a·b of two unit vectors: what angle_between() and angle_side()
+// compute from them, for a caller that asks both about the same pair (then once).
+struct AngleArgs {
+  double s = 0.0;
+  double c = 1.0;
+};
+AngleArgs angle_args(const Vec3& a_unit, const Vec3& b_unit) noexcept;
+double angle_between(const AngleArgs& sc) noexcept;            // angle_between(a, b)
+int angle_side(const AngleArgs& sc, double threshold_rad) noexcept;  // angle_side(a, b, ·)
 
 }  // namespace acs

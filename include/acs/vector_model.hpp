@@ -62,6 +62,10 @@ Vec3 relative_acceleration_for(const VectorState& s, const Vec3& mu_B) noexcept;
 // relative acceleration along q_B (spin damping; it does not change q̈_B).
 Vec3 torque_for(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s, const Vec3& mu_B,
                 const Vec3& extra_omega_BR_dot_B = Vec3::Zero()) noexcept;
+// The same for an inertia tensor in principal axes (J_B diagonal): the products by its zero
+// elements left out, the same results.
+Vec3 torque_for(const Diag3& J_B, const Vec3& omega_BI_B, const VectorState& s, const Vec3& mu_B,
+                const Vec3& extra_omega_BR_dot_B = Vec3::Zero()) noexcept;
 
 // (25): ω̇_B^BR produced by a torque M_u.
 Vec3 relative_acceleration_from_torque(const Mat3& J_B, const Mat3& J_inv_B,

@@ -279,6 +279,8 @@ ValidationResult Controller::configure(const ControllerParams& params) noexcept 
   p_.e_B.normalize();
   p_.guidance.q_I.normalize();
   J_inv_B_ = p_.J_B.inverse();
+  J_diag_B_ = Diag3(p_.J_B.diagonal());
+  J_is_diagonal_ = (p_.J_B - Mat3(J_diag_B_)).isZero(0.0);
   s_G_ = geodetic_to_ecef(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad,
                           p_.guidance.station_height_m);
   up_G_ = geodetic_up(p_.guidance.station_lat_rad, p_.guidance.station_lon_rad);
@@ -364,7 +366,6 @@ void Controller::apply_stream_resume(double t_s) noexcept {
 }
 
 void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
-  s = Sanitized{};
   if (have_last_time_ && in.t_ns <= last_t_ns_) {
     s.first_error = Status::kTimeNotIncreasing;
     return;  // a sample from the past is not used at all
@@ -456,6 +457,7 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
         note(Status::kOutOfRange);
       } else {
         s.nav_ok = true;
+        s.r_G_norm_m = r;
         have_nav_ = true;
         nav_t_s_ = s.t_s - nav_age_s;  // the fix's own time
         nav_r_G_m_ = in.r_G_m;
@@ -475,6 +477,8 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
       const Vec3 a = two_body_accel_rotating(nav_r_G_m_, nav_v_G_m_s_, p_.guidance.earth);
       s.r_G_m = nav_r_G_m_ + nav_v_G_m_s_ * dt + 0.5 * dt * dt * a;
       s.v_G_m_s = nav_v_G_m_s_ + a * dt;
+      s.r_G_norm_m = s.r_G_m.norm();
+      s.nav_propagated = true;
     } else {
       s.r_G_m = nav_r_G_m_;
       s.v_G_m_s = nav_v_G_m_s_;
@@ -482,7 +486,18 @@ void Controller::sanitize(const ControllerInputs& in, Sanitized& s) noexcept {
   }
 }
 
-Status Controller::pointing_state(const Sanitized& s, VectorState& vs,
+void Controller::line_of_sight(const Sanitized& s, LineOfSight& los) const noexcept {
+  // The fix as received passed sanitize()'s finite and range checks; one brought forward by
+  // (48) is checked here. s_G_ is finite (configure()).
+  if (!s.nav_ok || (s.nav_propagated && !all_finite(s.r_G_m, s.v_G_m_s))) {
+    return;
+  }
+  los.los_G = s.r_G_m - s_G_;  // station → spacecraft
+  los.range_m = los.los_G.norm();
+  los.ok = std::isfinite(los.range_m) && los.range_m >= p_.guidance.min_range_m;
+}
+
+Status Controller::pointing_state(const Sanitized& s, const LineOfSight& los, VectorState& vs,
                                   double& range_m) const noexcept {
   if (s.first_error == Status::kTimeNotIncreasing) {
     return s.first_error;
@@ -495,8 +510,15 @@ Status Controller::pointing_state(const Sanitized& s, VectorState& vs,
   }
   GuidanceOutput g;
   if (need_nav) {
-    const Status st = ground_station_guidance(s_G_, s.r_G_m, s.v_G_m_s, s.t_s, p_.guidance.earth,
-                                              s.lambda_IB, p_.guidance.min_range_m, g);
+    // The usual case on the line of sight already computed (ξ_G = −los_G exactly, the same
+    // norm); anything else through the checked function, for the same status as ever.
+    const Status st =
+        los.ok && s.r_G_norm_m >= 1000.0
+            ? ground_station_guidance_of_finite(-los.los_G, los.range_m, s.r_G_m, s.r_G_norm_m,
+                                                s.v_G_m_s, s.t_s, p_.guidance.earth,
+                                                s.lambda_IB, g)
+            : ground_station_guidance(s_G_, s.r_G_m, s.v_G_m_s, s.t_s, p_.guidance.earth,
+                                      s.lambda_IB, p_.guidance.min_range_m, g);
     if (st != Status::kOk) {
       return st;
     }
@@ -517,21 +539,25 @@ Vec3 Controller::safe_torque(const Sanitized& s) const noexcept {
   if (!s.omega_ok) {
     return Vec3::Zero();  // no rate known: command nothing rather than guess
   }
-  return -p_.safe_rate_gain_per_s * (p_.J_B * s.omega_BI_B);
+  const Vec3 J_omega =
+      J_is_diagonal_ ? Vec3(J_diag_B_ * s.omega_BI_B) : Vec3(p_.J_B * s.omega_BI_B);
+  return -p_.safe_rate_gain_per_s * J_omega;
 }
 
-Vec3 Controller::stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept {
+Vec3 Controller::stabilize_goal(const VectorState& vs, const Vec3& goal_B, Status& st,
+                                AngleArgs& goal_args) noexcept {
   // Theorem 1 has a second, unstable equilibrium at q_B = −e_B, where u = 0 for equal gains.
   // Within the antipodal cone a body-fixed goal perpendicular to e_B is used until q_B has
   // left twice the cone (hysteresis); the goal is taken along q̇_B when the vector moves.
   const double cone = p_.antipodal_cone_rad;
   Vec3 target = goal_B;
+  goal_args = angle_args(vs.q_B, goal_B);
   if (cone > 0.0) {
     // Only the side of a threshold matters here (step() computes the angle itself, for psi):
     // the atan2 is left to the rare steps within 1e-12 rad of it. Stand-in angles π and 0
     // give the same decisions as the true one on their side.
-    const int side = angle_side(vs.q_B, goal_B, escape_latched_ ? kPi - 2.0 * cone : kPi - cone);
-    const double ang = side > 0 ? kPi : (side < 0 ? 0.0 : angle_between(vs.q_B, goal_B));
+    const int side = angle_side(goal_args, escape_latched_ ? kPi - 2.0 * cone : kPi - cone);
+    const double ang = side > 0 ? kPi : (side < 0 ? 0.0 : angle_between(goal_args));
     if (!escape_latched_ && ang > kPi - cone) {
       escape_latched_ = true;
       Vec3 n = perpendicular_part(goal_B, vs.q_B_dot);
@@ -548,8 +574,10 @@ Vec3 Controller::stabilize_goal(const VectorState& vs, const Vec3& goal_B, Statu
   return target;
 }
 
-Vec3 Controller::stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st) noexcept {
-  return stabilization_mu(vs.q_B, vs.q_B_dot, stabilize_goal(vs, goal_B, st), p_.stabilization);
+Vec3 Controller::stabilize_mu(const VectorState& vs, const Vec3& goal_B, Status& st,
+                              AngleArgs& goal_args) noexcept {
+  return stabilization_mu(vs.q_B, vs.q_B_dot, stabilize_goal(vs, goal_B, st, goal_args),
+                          p_.stabilization);
 }
 
 Status Controller::start_plan(double t_s, const VectorState& vs) noexcept {
@@ -587,16 +615,20 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
 
   Sanitized s;
   sanitize(in, s);
-  if (p_.guidance.kind == GuidanceKind::kGroundStation && s.nav_ok) {
+  LineOfSight los;
+  if (p_.guidance.kind == GuidanceKind::kGroundStation) {
+    line_of_sight(s, los);
+  }
+  if (los.ok) {
+    // station_visibility() past the checks line_of_sight() made (the same results).
     StationVisibility vis;
-    if (station_visibility(s_G_, up_G_, s.r_G_m, s.v_G_m_s, p_.guidance.elevation_mask_rad,
-                           p_.guidance.min_range_m, vis) == Status::kOk) {
-      out.visibility_valid = true;
-      out.range_m = vis.range_m;
-      out.elevation_rad = vis.elevation_rad;
-      out.range_rate_m_s = vis.range_rate_m_s;
-      out.visible = vis.visible;
-    }
+    station_visibility_of_los(up_G_, los.los_G, los.range_m, s.v_G_m_s,
+                              p_.guidance.elevation_mask_rad, vis);
+    out.visibility_valid = true;
+    out.range_m = vis.range_m;
+    out.elevation_rad = vis.elevation_rad;
+    out.range_rate_m_s = vis.range_rate_m_s;
+    out.visible = vis.visible;
   }
 
   if (p_.guidance.kind == GuidanceKind::kGroundStation &&
@@ -622,7 +654,7 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
 
   VectorState vs;
   double range_m = 0.0;
-  const Status pst = pointing_state(s, vs, range_m);
+  const Status pst = pointing_state(s, los, vs, range_m);
   const bool pointing_ok = pst == Status::kOk;
   // The sample time advances only with a sample this step can use (the one the counters do
   // not call rejected): a rejected sample with a far-future time must not make every later
@@ -681,6 +713,8 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
   Status st = Status::kOk;
   Vec3 torque = Vec3::Zero();
   Vec3 goal_B = p_.e_B;
+  AngleArgs goal_args;          // angle_args(vs.q_B, goal_B) once the law has computed them
+  bool have_goal_args = false;
   switch (active_) {
     case Mode::kStandby:
       break;
@@ -729,10 +763,12 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
           out.plan_active = true;
           out.qhat_B = pp.qhat_B;
         } else if (lyapunov) {
-          lyapunov_goal_B = stabilize_goal(vs, hold_goal_B_, st);
+          lyapunov_goal_B = stabilize_goal(vs, hold_goal_B_, st, goal_args);
+          have_goal_args = true;
           use_lyapunov = true;
         } else {
-          mu = stabilize_mu(vs, hold_goal_B_, st);
+          mu = stabilize_mu(vs, hold_goal_B_, st, goal_args);
+          have_goal_args = true;
         }
       } else {
         // STABILIZE. With a pass policy the target may be a held inertial direction
@@ -754,21 +790,27 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
         if (slew) {
           // Theorem 2 tracking, whatever the stabilization law (as REORIENT).
         } else if (lyapunov) {
-          lyapunov_goal_B = stabilize_goal(vs, p_.e_B, st);
+          lyapunov_goal_B = stabilize_goal(vs, p_.e_B, st, goal_args);
+          have_goal_args = true;
           use_lyapunov = true;
         } else {
-          mu = stabilize_mu(vs, p_.e_B, st);
+          mu = stabilize_mu(vs, p_.e_B, st, goal_args);
+          have_goal_args = true;
         }
       }
       if (use_lyapunov) {
         // mu_B and u_B are not part of this law: reported as zero.
-        torque = lyapunov_pointing_torque(p_.J_B, s.omega_BI_B, vs, lyapunov_goal_B,
-                                          p_.stabilization, p_.spin_damping_per_s);
+        torque = J_is_diagonal_
+                     ? lyapunov_pointing_torque(J_diag_B_, s.omega_BI_B, vs, lyapunov_goal_B,
+                                                p_.stabilization, p_.spin_damping_per_s)
+                     : lyapunov_pointing_torque(p_.J_B, s.omega_BI_B, vs, lyapunov_goal_B,
+                                                p_.stabilization, p_.spin_damping_per_s);
       } else {
         // Spin damping (off by default, as the paper): removes the inertial spin q_Bᵀω_B^BI,
         // not the spin relative to the guidance frame (limits.hpp, docs/errata.md).
         const Vec3 spin = spin_damping_acceleration(vs, s.omega_BI_B, p_.spin_damping_per_s);
-        torque = torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
+        torque = J_is_diagonal_ ? torque_for(J_diag_B_, s.omega_BI_B, vs, mu, spin)
+                                : torque_for(p_.J_B, s.omega_BI_B, vs, mu, spin);
       }
       have_hold_torque_ = all_finite(torque);
       hold_torque_B_Nm_ = have_hold_torque_ ? torque : Vec3::Zero();
@@ -784,7 +826,7 @@ Status Controller::step(const ControllerInputs& in, ControllerOutputs& out) noex
     out.pointing_valid = true;
     out.q_B = vs.q_B;
     out.q_B_dot = vs.q_B_dot;
-    out.psi_rad = angle_between(vs.q_B, goal_B);
+    out.psi_rad = angle_between(have_goal_args ? goal_args : angle_args(vs.q_B, goal_B));
     out.range_m = range_m;
   }
   if (!all_finite(torque)) {

@@ -25,16 +25,34 @@ Vec3 lyapunov_error_acceleration(const Vec3& q_B, const Vec3& omega_err_B, const
   return acc;
 }
 
-Vec3 lyapunov_pointing_torque(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s,
-                              const Vec3& a_B, const PdGains& gains,
-                              double spin_damping_per_s) noexcept {
+namespace {
+
+template <class Inertia>
+Vec3 lyapunov_torque_inertia(const Inertia& J_B, const Vec3& omega_BI_B, const VectorState& s,
+                             const Vec3& a_B, const PdGains& gains,
+                             double spin_damping_per_s) noexcept {
   const TargetInertialMotion m = target_inertial_motion(s);
   const Vec3 omega_err = omega_BI_B - m.omega_t_B;
   // Body-axis derivative of ω_t's components: ω̇_t (inertial) − ω_BI × ω_t.
   const Vec3 omega_BI_dot = lyapunov_error_acceleration(s.q_B, omega_err, a_B, gains,
                                                         spin_damping_per_s) +
                             m.omega_t_dot_B - omega_BI_B.cross(m.omega_t_B);
-  return J_B * omega_BI_dot + omega_BI_B.cross(J_B * omega_BI_B);
+  const Vec3 J_omega = J_B * omega_BI_B;
+  return J_B * omega_BI_dot + omega_BI_B.cross(J_omega);
+}
+
+}  // namespace
+
+Vec3 lyapunov_pointing_torque(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s,
+                              const Vec3& a_B, const PdGains& gains,
+                              double spin_damping_per_s) noexcept {
+  return lyapunov_torque_inertia(J_B, omega_BI_B, s, a_B, gains, spin_damping_per_s);
+}
+
+Vec3 lyapunov_pointing_torque(const Diag3& J_B, const Vec3& omega_BI_B, const VectorState& s,
+                              const Vec3& a_B, const PdGains& gains,
+                              double spin_damping_per_s) noexcept {
+  return lyapunov_torque_inertia(J_B, omega_BI_B, s, a_B, gains, spin_damping_per_s);
 }
 
 double lyapunov_function(const Vec3& q_B, const Vec3& omega_err_B, const Vec3& a_B,

@@ -51,12 +51,28 @@ Vec3 relative_acceleration_for(const VectorState& s, const Vec3& mu_B) noexcept 
   return -s.q_B.cross(mu_B - s.p_B);
 }
 
-Vec3 torque_for(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s, const Vec3& mu_B,
-                const Vec3& extra_omega_BR_dot_B) noexcept {
+namespace {
+
+template <class Inertia>
+Vec3 torque_for_inertia(const Inertia& J_B, const Vec3& omega_BI_B, const VectorState& s,
+                        const Vec3& mu_B, const Vec3& extra_omega_BR_dot_B) noexcept {
   // (33): M_u = ω×(Jω) + J(ω_B^RI × ω_B^BR + Λ̃ ω̇_R^RI Λ) + J ω̇_B^BR(μ)
   const Vec3 omega_BR_dot_B = relative_acceleration_for(s, mu_B) + extra_omega_BR_dot_B;
-  return omega_BI_B.cross(J_B * omega_BI_B) +
-         J_B * (s.omega_RI_B.cross(s.omega_BR_B) + s.omega_RI_dot_B + omega_BR_dot_B);
+  const Vec3 J_omega = J_B * omega_BI_B;
+  return omega_BI_B.cross(J_omega) +
+         J_B * Vec3(s.omega_RI_B.cross(s.omega_BR_B) + s.omega_RI_dot_B + omega_BR_dot_B);
+}
+
+}  // namespace
+
+Vec3 torque_for(const Mat3& J_B, const Vec3& omega_BI_B, const VectorState& s, const Vec3& mu_B,
+                const Vec3& extra_omega_BR_dot_B) noexcept {
+  return torque_for_inertia(J_B, omega_BI_B, s, mu_B, extra_omega_BR_dot_B);
+}
+
+Vec3 torque_for(const Diag3& J_B, const Vec3& omega_BI_B, const VectorState& s, const Vec3& mu_B,
+                const Vec3& extra_omega_BR_dot_B) noexcept {
+  return torque_for_inertia(J_B, omega_BI_B, s, mu_B, extra_omega_BR_dot_B);
 }
 
 Vec3 relative_acceleration_from_torque(const Mat3& J_B, const Mat3& J_inv_B,

@@ -233,6 +233,47 @@ TEST(CoreGuidance, GroundStationTargetDerivativesMatchFiniteDifferences) {
   }
 }
 
+// The entry points past the checks (the controller's, sharing one line of sight) give the
+// checked functions' results to the last bit; the Earth angle's sin and cos (the core's own,
+// no libm call) keep Λ_GB the composition Λ_GI ∘ Λ_IB to rounding over 2^53 ns.
+TEST(CoreGuidance, UncheckedEntryPointsMatchTheCheckedFunctions) {
+  const acs::EarthModel earth;
+  const Vec3 s_G = station_G();
+  const Vec3 up_G = acs::geodetic_up(0.25 * std::numbers::pi, std::numbers::pi / 3.0);
+  const Quat l_IB = to_core(example1_lambda_IB());
+  double worst_lambda = 0.0;
+  for (double t = 0.0; t < 9.0e6; t = t * 1.37 + 0.1) {
+    const double t_orbit = std::fmod(std::floor(t), 3200.0);  // a stored sample (any will do)
+    const RV gs = to_greenwich(orbit().at(t_orbit), t_orbit);
+    acs::GuidanceOutput a, b;
+    ASSERT_EQ(acs::ground_station_guidance(s_G, gs.r, gs.v, t, earth, l_IB, 1000.0, a),
+              Status::kOk);
+    const Vec3 los_G = gs.r - s_G;
+    ASSERT_EQ(acs::ground_station_guidance_of_finite(-los_G, los_G.norm(), gs.r, gs.r.norm(),
+                                                     gs.v, t, earth, l_IB, b),
+              Status::kOk);
+    ASSERT_EQ(a.lambda_RB.coeffs(), b.lambda_RB.coeffs());
+    ASSERT_EQ(a.target.q_R, b.target.q_R);
+    ASSERT_EQ(a.target.q_R_dot, b.target.q_R_dot);
+    ASSERT_EQ(a.target.q_R_ddot, b.target.q_R_ddot);
+    ASSERT_EQ(a.range_m, b.range_m);
+    // Λ_GB = Λ_GI ∘ Λ_IB, Λ_GI = about_z(θ)~ (libm's sin and cos).
+    const Quat l_GB = acs::compose(acs::about_z(acs::earth_rotation_angle(t, earth)).conjugate(),
+                                   l_IB);
+    worst_lambda = std::max(worst_lambda, (a.lambda_RB.coeffs() - l_GB.coeffs()).norm());
+
+    acs::StationVisibility v1, v2;
+    ASSERT_EQ(acs::station_visibility(s_G, up_G, gs.r, gs.v, 0.1, 1000.0, v1), Status::kOk);
+    acs::station_visibility_of_los(up_G, los_G, los_G.norm(), gs.v, 0.1, v2);
+    ASSERT_EQ(v1.elevation_rad, v2.elevation_rad);
+    ASSERT_EQ(v1.range_m, v2.range_m);
+    ASSERT_EQ(v1.range_rate_m_s, v2.range_rate_m_s);
+    ASSERT_EQ(v1.visible, v2.visible);
+  }
+  EXPECT_LE(worst_lambda, 1e-15);
+  std::printf("  Λ_GB against Λ_GI ∘ Λ_IB with libm's sin and cos: worst %.2e\n", worst_lambda);
+}
+
 TEST(CoreGuidance, GroundStationRejectsBadInputsAndLeavesOutputUntouched) {
   const acs::EarthModel earth;
   const Vec3 s_G = station_G();

@@ -484,4 +484,37 @@ TEST(LyapunovController, NoAllocationIn10000Steps) {
 }
 #endif
 
+// The diagonal-inertia overload (the controller's path for J_B in principal axes) gives the
+// full matrix's torques to the last bit.
+TEST(CoreLyapunov, DiagonalInertiaIsTheFullMatrixProduct) {
+  std::uint64_t state = 0x5eed4001;
+  auto uni = [&state](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  PdGains g;
+  g.k1 = Vec3(4e-4, 5e-4, 3e-4);
+  g.k2 = Vec3(4e-2, 3e-2, 5e-2);
+  for (int n = 0; n < 500; ++n) {
+    const Vec3 d(uni(1e-3, 300), uni(1e-3, 300), uni(1e-3, 300));
+    const Quat l = Quat(uni(-1, 1), uni(-1, 1), uni(-1, 1), uni(-1, 1)).normalized();
+    const Vec3 w(uni(-0.05, 0.05), uni(-0.05, 0.05), uni(-0.05, 0.05));
+    acs::ReferenceFrameMotion frame;
+    frame.omega_RI_R = Vec3(uni(-1e-3, 1e-3), uni(-1e-3, 1e-3), uni(-1e-3, 1e-3));
+    acs::TargetInRef target;
+    target.q_R = Vec3(uni(-1, 1), uni(-1, 1), uni(-1, 1)).normalized();
+    target.q_R_dot = target.q_R.cross(Vec3(uni(-1e-3, 1e-3), uni(-1e-3, 1e-3), uni(-1e-3, 1e-3)));
+    target.q_R_ddot = Vec3(uni(-1e-6, 1e-6), uni(-1e-6, 1e-6), uni(-1e-6, 1e-6));
+    const acs::VectorState s = acs::vector_state(l, w, frame, target);
+    const Vec3 a_B = Vec3(uni(-1, 1), uni(-1, 1), uni(-1, 1)).normalized();
+    const double spin = n % 2 == 0 ? 0.0 : 0.02;
+    const Mat3 J = d.asDiagonal();
+    const Vec3 full = acs::lyapunov_pointing_torque(J, w, s, a_B, g, spin);
+    const Vec3 diag = acs::lyapunov_pointing_torque(acs::Diag3(d), w, s, a_B, g, spin);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(diag[i], full[i]) << n << " " << i;
+    }
+  }
+}
+
 }  // namespace

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -311,6 +314,51 @@ TEST(CoreQuaternion, AngleBetweenAccurateNearZeroAndPi) {
       EXPECT_NEAR(acs::angle_between(a, b), ref, 1e-14);
     }
   }
+}
+
+// angle_between()'s own atan2 (fdlibm's algorithm, no libm call) against the library's: within
+// 2 ulp over [0, π] and at the edge cases of atan2's upper half plane; the AngleArgs overloads
+// are the vector ones computed once.
+TEST(CoreQuaternion, AngleBetweenWithinTwoUlpOfLibmAtan2) {
+  auto ulps = [](double a, double b) {
+    std::int64_t ia = 0, ib = 0;
+    std::memcpy(&ia, &a, sizeof a);
+    std::memcpy(&ib, &b, sizeof b);
+    return ia > ib ? ia - ib : ib - ia;  // both >= +0 here
+  };
+  Rng rng(0x5eed000b);
+  std::int64_t worst = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const Vec3 a = rng.unit3();
+    const Vec3 b = n % 4 == 0 ? Vec3((a + 1e-6 * rng.unit3()).normalized()) : rng.unit3();
+    const acs::AngleArgs sc = acs::angle_args(a, b);
+    const double got = acs::angle_between(sc);
+    ASSERT_EQ(got, acs::angle_between(a, b));
+    const double want = std::atan2(a.cross(b).norm(), a.dot(b));
+    worst = std::max(worst, ulps(got, want));
+    for (const double thr : {0.5 * kPi, kPi - 0.0872664625997165}) {
+      ASSERT_EQ(acs::angle_side(sc, thr), acs::angle_side(a, b, thr));
+    }
+  }
+  // Ratios s/|c| through every interval of the reduction and beyond, both signs of c.
+  for (double e = -70.0; e <= 70.0; e += 0.01) {
+    for (const double c : {1.0, -1.0, 0.3, -0.7}) {
+      const double s = std::ldexp(1.0, 0) * std::pow(2.0, e) * std::fabs(c);
+      worst = std::max(worst, ulps(acs::angle_between(acs::AngleArgs{s, c}), std::atan2(s, c)));
+    }
+  }
+  EXPECT_LE(worst, 2);
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{0.0, 1.0}), 0.0);
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{0.0, 0.0}), 0.0);
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{0.0, -0.0}), std::atan2(0.0, -0.0));
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{0.0, -1.0}), std::atan2(0.0, -1.0));
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{1.0, 0.0}), std::atan2(1.0, 0.0));
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{1.0, -0.0}), std::atan2(1.0, -0.0));
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{1e-300, 1.0}), 1e-300);
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{1.0, 1.0}), std::atan2(1.0, 1.0));
+  EXPECT_EQ(acs::angle_between(acs::AngleArgs{std::numeric_limits<double>::quiet_NaN(), 1.0}),
+            kPi);
+  std::printf("  angle_between vs libm atan2: worst %lld ulp\n", static_cast<long long>(worst));
 }
 
 // angle_side() (the antipodal-cone test without atan2): wherever it answers, it agrees with

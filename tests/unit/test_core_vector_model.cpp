@@ -415,6 +415,25 @@ TEST(CoreVectorModel, TorqueForRealizesMuInTrueDynamicsAnalytic) {
               worst_wdot, worst_inverse);
 }
 
+// An inertia tensor in principal axes through the diagonal overload (the controller's path for
+// a diagonal J_B): the same torques as the full matrix, to the last bit.
+TEST(CoreVectorModel, TorqueForDiagonalInertiaIsTheFullMatrixProduct) {
+  Rng rng(0x5eed2002);
+  for (int n = 0; n < 500; ++n) {
+    const RandomCase c = make_case(rng);
+    acs::ReferenceFrameMotion frame;
+    const acs::VectorState s = state_at_zero(c, frame);
+    const Vec3 d(rng.uni(1e-3, 300), rng.uni(1e-3, 300), rng.uni(1e-3, 300));
+    const Mat3 J = d.asDiagonal();
+    const Vec3 extra = n % 2 == 0 ? Vec3::Zero() : Vec3(rng.vec3(-1e-3, 1e-3));
+    const Vec3 full = acs::torque_for(J, c.w_BI, s, c.mu, extra);
+    const Vec3 diag = acs::torque_for(acs::Diag3(d), c.w_BI, s, c.mu, extra);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(diag[i], full[i]) << n << " " << i;
+    }
+  }
+}
+
 double tr_spin(const TrueAccel& a, const Vec3& w_BI) { return a.q_B.dot(w_BI); }
 
 TEST(CoreVectorModel, SpinDampingAlongQDoesNotChangeQddotButChangesSpin) {
