@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.25)
 project(acs VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Uniaxial-pointing attitude controller (vector-motion model) and its plant simulator")

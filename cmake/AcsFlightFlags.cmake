@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Flight-code rules, applied by one function to every target defined under src/.
 # src/CMakeLists.txt calls acs_enforce_flight_rules() over all its targets after they are
 # defined, so a new flight target gets the flags without anyone remembering to add them.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # install() rules and the exported CMake package `acs` (included by the top-level
 # CMakeLists.txt after every subdirectory, when ACS_INSTALL is ON):
 #

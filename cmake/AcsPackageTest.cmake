@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctest downstream_package (labels "package" and "long": about 75 s at -j1, so outside
 # tests/run.sh's default set; CI runs it with ctest -L package): tests/downstream/run.sh on
 # this build tree —

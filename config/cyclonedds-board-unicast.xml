@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- Cyclone DDS 0.10.2 for a board on a network without multicast: unicast discovery to
      listed peers, data unicast. Parameters (environment, expanded by Cyclone when it reads
      this file; a missing required one stops the program at start with the message below):

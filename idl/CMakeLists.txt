@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # DDS types: idlc generates C (acs.c / acs.h) into the build tree. Cyclone's idlc_generate
 # gives an INTERFACE library whose sources would be compiled into every consumer; wrap them in
 # one static library instead, so each type descriptor is defined once.

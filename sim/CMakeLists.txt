@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Plant simulator (host tool). See docs/simulator.md.
 find_package(Boost 1.74 REQUIRED)
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main job: a scenario across two processes over Cyclone DDS on loopback.
 #   sim/loopback.sh [SCENARIO] [--realtime] [--secure] [--time-scale X] [acs_sim options...]
 #     SCENARIO   default config/scenarios/example1.toml (the paper's Example 1)

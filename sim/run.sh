@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Runs one scenario in-process (the flight controller linked into the simulator).
 #   sim/run.sh [SCENARIO] [acs_sim options...]     default: config/scenarios/example1.toml
 # Installs what is missing, builds acs_sim, runs it from the project root.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(core)
 if(ACS_BUILD_TASK)
   add_subdirectory(task)

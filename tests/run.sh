@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The project's test command: installs what is missing, configures, builds and runs ctest.
 # Exits non-zero on any failure. Usage: tests/run.sh [ctest arguments...]
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default RelWithDebInfo), JOBS (default nproc).

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (-fno-sanitize-recover:
 # any report fails its test). Usage: tests/sanitize.sh [ctest arguments...]
 # Builds in build-asan (BUILD_DIR to change). The heap-counting tests skip themselves there

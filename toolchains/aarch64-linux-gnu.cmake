@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross toolchain: 64-bit Arm Linux (Debian 12 crossbuild-essential-arm64 + multiarch arm64
 # libraries). Install with toolchains/setup.sh. Compilers and search paths only: the project's
 # flags stay in the project's CMake files.

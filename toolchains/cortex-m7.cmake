@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross toolchain: bare-metal Arm Cortex-M7 with the double-precision FPU (FPv5-D16), Debian 12
 # gcc-arm-none-eabi + newlib. Install with toolchains/setup.sh.
 #   cmake --preset cortex-m7        (or -DCMAKE_TOOLCHAIN_FILE=toolchains/cortex-m7.cmake)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs everything the two cross targets need (Debian 12), only what is missing:
 #   aarch64-linux-gnu  cross g++, qemu-aarch64, arm64 Cyclone DDS and GoogleTest
 #   cortex-m7          arm-none-eabi gcc + newlib (+ libstdc++ headers), qemu-system-arm

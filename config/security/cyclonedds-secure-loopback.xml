@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- The secure loopback: config/cyclonedds-loopback.xml (127.0.0.1, no multicast, unicast
      discovery) plus DDS Security with the three standard plugins of Cyclone DDS 0.10.2
      (authentication, access control, cryptography; the bare library names load without

@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- DDS Security governance of the ACS bus (signed by the permissions CA into
      BUILD/security/governance.p7s by config/security/make-pki.sh). Every domain the task
      may use: no unauthenticated participant, join access control, and all three protection

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # A test PKI for the DDS Security profile of the ACS bus, made with the openssl CLI
 # (ECDSA P-256), and the governance and permissions documents signed into it.
 #

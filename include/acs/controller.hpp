@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The controller: the one entry point the ACS task calls each control cycle.
 //
 // Basilisk-style: a parameter struct, configure() that validates it whole before it is

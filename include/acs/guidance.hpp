@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Guidance: the target direction q in a reference frame R, its derivatives, and R's motion.
 //  (a) a direction fixed in the inertial frame (R = I);
 //  (b) a ground station seen from the spacecraft, from on-board navigation in the Greenwich

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Actuator limits and the optional spin damping about the pointed axis.
 #pragma once
 

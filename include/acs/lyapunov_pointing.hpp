@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The traditional uniaxial pointing law on Euler's equations: a peer of Theorem 1 for the
 // benchmark (issue 6), selectable with ControllerParams::law = StabilizationLaw::kLyapunov.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Prediction of a ground station's next pass (AOS, LOS, maximum elevation) from the on-board
 // navigation state, for the `preposition` pointing policy (controller.hpp, PassPolicy).
 //

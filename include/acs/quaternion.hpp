@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Quaternion and frame helpers in the paper's convention.
 //
 //   Λ = λ0 + λ, scalar first, Hamilton product ∘.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Theorem 2: fixed-time terminal reorientation (eqs. 61–83, with the corrections to (66)/(80),
 // (73) and (75) of docs/errata.md).
 //

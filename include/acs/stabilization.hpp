@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Theorem 1: uniaxial stabilization, μ_B = −K1 e − K2 q̇_B with e = q_B − e_B (34)–(38).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Status codes returned by every fallible core function (no exceptions in flight code).
 #pragma once
 

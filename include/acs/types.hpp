@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fixed-size linear-algebra types used by the flight core (no dynamic Eigen types).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Derivatives of a normalized vector q = ξ/‖ξ‖ (Appendix, eqs. A1 and A2, with the A2 misprint
 // corrected: the last term is −‖q̇‖² q).
 #pragma once

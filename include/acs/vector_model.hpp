@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The dynamic model of vector motion (eqs. 13–33).
 //
 // A unit vector q seen in the body frame B obeys q̈_B = u − ‖q̇_B‖² q_B (13) with

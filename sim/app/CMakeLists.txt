@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # acs_sim: the simulator's command line (CLI11). Telemetry CSV, summary.json (nlohmann/json),
 # plots through gnuplot run as a child process.
 find_package(CLI11 CONFIG REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Monte Carlo campaigns: acs_sim --campaign N --scenario FILE [--campaign-kind K] [--jobs J].
 //
 // Two kinds (--campaign-kind):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim's fault-injection options (--fault-*) and their report (summary.json "faults",
 // and the table "injected / expected / counted by the task").
 #pragma once

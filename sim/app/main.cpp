@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim: runs a scenario (config/scenarios/*.toml) against the flight controller and writes
 // telemetry.csv, summary.json and plots. Exit codes: 0 ok, 2 bad input (scenario,
 // controller configuration, command line), 1 runtime failure.

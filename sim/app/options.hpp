@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim's command line: every option, its bounds, and the checks against the scenario.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim outputs: telemetry.csv (one row per control step) and summary.json.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Plots of a run's telemetry.csv through gnuplot (pngcairo), run as a child process on a
 // script written into the output directory (plots.gp; its output goes to gnuplot.log).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim --controller dds-lockstep | dds-realtime: acs_task across DDS (acs_sim/dds_port.hpp),
 // optionally through the fault injector (lockstep only).
 #include <algorithm>

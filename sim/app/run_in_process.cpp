@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim --controller in-process: the flight controller linked into the simulator.
 #include <cstdio>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What every controller kind shares (acs_sim's main picks the runner: run_in_process.cpp,
 // run_dds.cpp): the engine configured on a controller port, the telemetry, the step loop
 // under the wall-clock guard, and the end of a run (summary.json, plots, the printed summary).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The summary acs_sim prints on stdout at the end of a run (summary.json: outputs.hpp).
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # DDS bridge of the simulator: the controller across DDS (lockstep and realtime).
 add_library(acs_sim_bridge STATIC src/dds_port.cpp)
 add_library(acs::sim_bridge ALIAS acs_sim_bridge)

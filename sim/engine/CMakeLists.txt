@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # acs_sim_engine: sensors, actuator, the simulation loop and the in-process controller port.
 find_library(ACS_GEOGRAPHICLIB GeographicLib REQUIRED)
 add_library(acs_sim_engine STATIC

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # acs_plant: the reference plant (truth model) used by the simulator and the scenario tests.
 # Rigid-body attitude dynamics + two-body (optionally J2) orbit, integrated with Boost.Odeint.
 # Host code (exceptions allowed). Deliberately independent of the flight core's formulas: it

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # acs_sim_scenario: scenario files (config/scenarios/*.toml) → SimulationConfig + the controller
 # configuration they name. toml++ header-only; ERFA for epoch_utc → Earth rotation angle.
 find_library(ACS_ERFA erfa REQUIRED)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(acs_core STATIC
   status.cpp
   quaternion.cpp

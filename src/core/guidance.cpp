@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: Apache-2.0 AND SunPro AND MIT
+// (sin_cos, asin: after fdlibm 5.3, Sun's notice below, in the form of musl's libm, MIT)
 #include "acs/guidance.hpp"
 
 #include <bit>

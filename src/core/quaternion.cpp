@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: Apache-2.0 AND SunPro
+// (the atan2 of angle_between: after fdlibm 5.3, Sun's notice below)
 #include "acs/quaternion.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "acs/vector_model.hpp"
 
 #include "acs/quaternion.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_ctl: the operator's console of the ACS task (docs/operations.md).
 //   acs_ctl [options] mode standby|stabilize|safe
 //   acs_ctl [options] reorient --t1 S --q X Y Z [--qdot X Y Z]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ACS task support: configuration (init-time parsing, toml++ header-only, no exceptions).
 add_library(acs_task_config STATIC config.cpp)
 add_library(acs::task_config ALIAS acs_task_config)

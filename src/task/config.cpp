@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Init-time only: toml++ allocates while parsing; nothing here runs in the control loop.
 //
 // Every key of the file is one row of kRows below (acs/task/config_schema.hpp): section, key,

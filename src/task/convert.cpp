@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "acs/task/convert.hpp"
 
 namespace acs::task {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "acs/task/dds_io.hpp"
 
 #include "acs/task/log.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "acs/task/health_publisher.hpp"
 
 #include "acs/task/idl_convert.hpp"

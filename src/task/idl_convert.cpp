@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "acs/task/idl_convert.hpp"
 
 namespace acs::task {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_task: the attitude-controller task.
 //   acs_task --config FILE [--domain N] [--lockstep] [--check-config] [--security DIR]
 // Exit codes: 0 clean stop, 1 runtime failure (bus), 2 bad command line or configuration.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Init-time checks of the DDS Security files (OpenSSL's libcrypto; it allocates, which is
 // allowed here: this runs before the control loop, never in it).
 #include "acs/task/security.hpp"

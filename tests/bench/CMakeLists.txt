@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(benchmark REQUIRED)
 
 # Google Benchmark: ns/step of Controller::step and of the planner.

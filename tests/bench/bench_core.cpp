@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ns/step of the flight core. Run: build/tests/bench/bench_core (Release build for figures).
 #include <benchmark/benchmark.h>
 

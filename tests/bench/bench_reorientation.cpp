@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The analytic planner (Theorem 2) against the numerical peer (IPOPT, direct transcription)
 // on Example 2. Run: build-bench/tests/bench/bench_reorientation (Release for figures).
 // The IPOPT benchmarks report the solver's own wall time (UseManualTime): the warm start's

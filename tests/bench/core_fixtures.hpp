@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Inputs shared by the core benchmarks: Example 1's spacecraft on its orbit.
 #pragma once
 

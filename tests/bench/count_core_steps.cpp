@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs a fixed number of Controller::step calls for callgrind:
 //   valgrind --tool=callgrind --toggle-collect='acs::Controller::step*' \
 //     build/tests/bench/count_core_steps stabilize 10000

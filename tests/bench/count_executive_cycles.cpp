@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs a fixed number of the executive's lockstep cycles on the in-memory bus for callgrind,
 // to count what the executive costs per cycle beside the controller it calls:
 //   valgrind --tool=callgrind --toggle-collect='acs::task::Executive::lockstep_cycle*' \

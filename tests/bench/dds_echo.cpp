@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The raw Cyclone DDS baseline for the loopback round trip: takes each SensorSample and
 // answers at once with a TorqueCommand carrying its sequence number — the same types, QoS,
 // topics and DdsIo code as acs_task, without the executive and the controller. Run it in

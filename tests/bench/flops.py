@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Floating-point operations per call, by instrumentation: the instructions callgrind saw
 executed (valgrind --tool=callgrind --dump-instr=yes --dump-line=no --compress-strings=no
 --compress-pos=no --toggle-collect=...), each looked up in `objdump -d` of its object, and the

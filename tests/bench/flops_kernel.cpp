@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A kernel with a known number of floating-point operations, for checking tests/bench/flops.py
 // (flops_selftest.py): each iteration of kernel() performs exactly 5 (mul, add, add, div,
 // sqrt); compiled without vectorization or contraction so that each is one scalar instruction.

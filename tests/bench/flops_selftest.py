@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Checks flops.py against a kernel of known cost: flops_selftest.py FLOPS_KERNEL_EXE.
 Runs the kernel under callgrind (collecting inside flops_kernel only) for n = 1000 and expects
 exactly 5 floating-point operations per iteration (within the loop set-up: +-2 per call)."""

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "ipopt_reorientation.hpp"
 
 #include <IpIpoptApplication.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The traditional terminal reorientation, an offline peer of Theorem 2 (issue 6): the paper's
 // Example 2 solved numerically on the full Euler and kinematic equations, minimizing
 // ∫‖M_u‖² dt by direct transcription (trapezoidal collocation) with IPOPT.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The numerical peer of Theorem 2 from the command line: Example 2 solved with IPOPT beside
 // the analytic plan flown closed loop, both on the same equations; prints one JSON object.
 //   ipopt_reorientation [--intervals N] [--cold] [--lbfgs] [--derivative-test] [--print-level L]

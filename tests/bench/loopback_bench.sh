@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Lockstep round trip of acs_task beside the raw Cyclone DDS baseline (dds_echo: the same
 # types, QoS and DDS adapter answering without executive or controller), in the same run.
 #   tests/bench/loopback_bench.sh [BUILD_DIR] [DURATION_S] [JSON_OUT]

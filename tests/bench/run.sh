@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The one benchmark command (issue 6; docs/performance.md): builds in Release and measures,
 # in one run, the flight core, the simulator, the loopback, real time and memory, beside the
 # traditional peers (the Lyapunov law on Euler's equations, the IPOPT terminal reorientation).

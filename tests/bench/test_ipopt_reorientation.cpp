@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The numerical peer (tests/bench/ipopt_reorientation.*) is correct: IPOPT's solution of
 // Example 2 meets the boundary conditions and the dynamics, checked against an independent
 // RK4 integration of its own (piecewise-linear) optimal torque, and costs no more torque

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Cross-architecture loopback: Example 1 flown by the aarch64 acs_task (under qemu-aarch64)
 # against the x86-64 host acs_sim over Cyclone DDS on loopback, in lockstep, and the same with
 # the native (x86-64) acs_task; then the aarch64 acs_task again on the DDS Security profile

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The cross-compilation check (docs/cross-compilation.md):
 #   1. installs what is missing: the cross toolchains (toolchains/setup.sh) and the host
 #      packages (tests/install-deps.sh; the loopback needs the host acs_sim);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A downstream project built against the installed acs package (tests/downstream/run.sh):
 #   cmake -S tests/downstream -B B -DCMAKE_PREFIX_PATH=<prefix> && cmake --build B && B/acs_downstream
 # Options:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Downstream use of the installed component idl (acs::idl): idlc's acs.h from the package's
 // include/acs/idl and the type descriptors from libacs_idl.a. Checks the ControllerHealth
 // descriptor's type name and sample size. Exit status 0 when they are the expected ones.

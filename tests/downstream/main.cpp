@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Downstream consumer of the installed acs package (find_package(acs) -> acs::core), or of
 // the source tree through add_subdirectory (tests/downstream/subdir). Configures a
 // Controller with the paper's Example 1 (config/acs.toml's values, written out as

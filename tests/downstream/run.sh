@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The CMake package end to end (issue 14 item 1). Exits non-zero on the first failure.
 #   1. installs acs into a scratch prefix (cmake --install) and checks what was installed:
 #      the package files, the core's headers without include/acs/task, a libacs_core.a with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer harnesses (ACS_BUILD_FUZZ=ON, clang; see tests/fuzz/run.sh and docs/robustness.md, "Fuzzing").
 # Each harness links libFuzzer's main; the libraries it drives are compiled with
 # -fsanitize=fuzzer-no-link,address,undefined by the top-level CMakeLists.

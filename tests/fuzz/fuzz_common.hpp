@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared helpers of the libFuzzer harnesses: a byte reader that never fails (an exhausted
 // input reads as zeros), raw-bit doubles, and the property check that aborts so that
 // libFuzzer reports the input.

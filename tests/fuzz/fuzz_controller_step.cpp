@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Controller::step with arbitrary parameters, inputs and commands.
 //
 // Input layout (all optional; an exhausted input reads as zeros):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ACS task's executive through the in-memory bus (the code acs_task runs, with a fake
 // clock): interleaved sensor samples and mode commands from several writers, sequence
 // numbers, sample times, source-time offsets and values chosen by the fuzzer (wrap-around,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Input builders shared by the controller and sample-validation harnesses: the base
 // parameter sets (the repository's controller configurations) and physically plausible
 // sensor values that the fuzzer then corrupts field by field with raw bit patterns.

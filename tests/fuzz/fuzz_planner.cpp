@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ReorientationPlan::build and evaluate with fuzzed boundary conditions and limits.
 //
 // Input: u8 regime, boundary conditions (plausible or any bit pattern per field), limits

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulator's scenario loader (sim/scenario) on arbitrary text, through its in-memory
 // entry point parse_scenario() with the scenario directory of the repository as the base for
 // `controller_config` (so "../acs.toml" loads the real controller configuration).

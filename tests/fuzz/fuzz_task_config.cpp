@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ACS task's configuration loader (src/task/config.*) on arbitrary text, through its
 // in-memory entry point parse_task_config() (load_task_config() reads the file and calls the
 // same code).

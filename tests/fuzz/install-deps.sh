@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs what the fuzz build needs beyond tests/install-deps.sh, only when missing
 # (apt-get; sudo when not root): clang-14 and its compiler-rt (libclang-rt-14-dev holds
 # libclang_rt.fuzzer, the libFuzzer that -fsanitize=fuzzer links, and the ASan/UBSan

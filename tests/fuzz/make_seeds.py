@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the binary seed corpora of the libFuzzer harnesses (tests/fuzz/corpus/<harness>/).
 
 Deterministic (fixed random seeds): re-running it rewrites the same files. The TOML seeds of

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The libFuzzer harnesses (docs/robustness.md, "Fuzzing").
 # Usage: tests/fuzz/run.sh [SECONDS_PER_HARNESS [HARNESS...]]   (default 60, all five)
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Integration tests: real processes over Cyclone DDS on loopback (config/cyclonedds-loopback.xml).
 # The task built with the allocation probe (counts heap use on the control thread).
 if(NOT ACS_SANITIZE)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Strong definitions of the executive's allocation probe, for the acs_task_probe build:
 // counts heap allocations made by the control thread between alloc_probe_start() (after the
 // warm-up) and alloc_probe_stop() (end of the run), prints the count and asserts it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hostile_writer: a participant on the ACS bus that publishes exactly what it is told, for the
 // integration tests of issue 12 (tests/integration/test_hostile_bus.cpp). It is a SensorSample
 // writer and/or a ModeCommand writer of its own (one DDS writer each, for the whole run), and

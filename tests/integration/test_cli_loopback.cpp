@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The two programs as a user runs them: acs_task and acs_sim over DDS on loopback.
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_ctl, the operator's console, against a running acs_task over DDS on loopback (issue 14
 // items 5 and 6): each command waits for the acknowledgement of that command and exits 0
 // accepted, 1 refused, 2 usage, 3 no answer; health and events as a late joiner sees them

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fault injection across the loopback (acs_sim --fault-* against a real acs_task): for each
 // fault the task never publishes a non-finite or out-of-limit torque, goes SAFE when it must
 // and recovers, and counts in ControllerHealth exactly what the simulator injected.

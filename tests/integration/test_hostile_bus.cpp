@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Issue 12, defects 1, 2, 5 and 10 end to end: the real acs_task over Cyclone DDS, the
 // simulator side (acs::sim::DdsPort, the well-behaved sensor writer) and a second process on
 // the bus (hostile_writer) that publishes what the test tells it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ACS task and the simulator engine as two processes over Cyclone DDS on loopback.
 // Each test uses its own domain id, so tests can run in parallel.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_task as a systemd Type=notify service, under a fake service manager (a datagram socket
 // named by NOTIFY_SOCKET, as systemd's): READY=1 after init, WATCHDOG=1 while the control
 // loop advances and none while the control thread is stopped (ptrace stops that one thread

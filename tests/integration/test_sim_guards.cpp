@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulator's guards (issue 12, defects 6, 7, 9 and 12): inputs that used to hang it, a
 // second controller and a vanished task on the bus, command acknowledgement by the command's
 // own counter, and the isolation of two loopback runs on one domain by their discovery tags.

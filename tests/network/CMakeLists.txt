@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The two-host test bed (issue 15): acs_task in a network namespace "board", acs_sim in a
 # namespace "ground", one veth pair between them, faults on the link with nftables and tc
 # (docs/network.md). ctest label "network"; each case is one test.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # One case of the network test bed (tests/network/, docs/network.md): acs_task in a namespace
 # "board", acs_sim in a namespace "ground", joined by a veth pair (netbed.sh), a fault put on
 # the link at set times, then tests/network/check.py asserts the expected behaviour from what

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Verdict of one network test-bed case (tests/network/case.sh writes the inputs).
 
 Reads what each side recorded -- acs_task's exit line (its health counters), acs_sim's

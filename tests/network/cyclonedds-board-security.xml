@@ -1,4 +1,5 @@
 <?xml version="1.0" encoding="UTF-8" ?>
+<!-- SPDX-License-Identifier: Apache-2.0 -->
 <!-- The secure board profile of the network test bed (tests/network/, case secure_link): not a
      file of its own but this fragment added after the unicast board XML, so that the board
      settings stay in one place:

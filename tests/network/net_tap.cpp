@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // net_tap: a passive recorder on the ACS bus for the network test bed (tests/network/). It
 // subscribes to TorqueCommand and ControllerHealth (reliable, KEEP_ALL: nothing the writer
 // delivers is dropped on this side) and writes every sample it takes, stamped with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The two-host test bed on one machine (sourced by tests/network/case.sh; bash).
 #
 # Two network namespaces, "board" and "ground", with names unique to the run, joined by one

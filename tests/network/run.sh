@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The network test bed, every case (docs/network.md): installs what is missing, builds acs_task,
 # acs_sim and net_tap, runs the cases (tests/network/case.sh; the round-trip case alone first,
 # then the others JOBS at a time: each has namespaces, a veth, a domain and a discovery tag of

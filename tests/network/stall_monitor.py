@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The machine's own scheduling stalls during a network case (tests/network/case.sh).
 
 A 10 ms absolute-time sleep loop on CLOCK_MONOTONIC outside the namespaces, doing nothing

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """A packet capture of the ACS bus on one interface of the test bed (tests/network/, secure_link).
 
 Run inside a namespace (ip netns exec NS udp_capture.py ...): an AF_PACKET raw socket on the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Trajectory pins (issue 13): Example 1 and 2 flown by the project (acs_sim, the controller in
 # process) against an independent reference written in another form (numpy, inertial-frame
 # RK4: vector_motion_reference.py); check_pins.py compares Ψ and the torque at the pin times.

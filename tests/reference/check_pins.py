@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Trajectory pins: the project's closed loop against the independent reference.
 
 Runs tests/reference/vector_motion_reference.py (numpy, written from the paper's equations)

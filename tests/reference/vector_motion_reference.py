@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Independent reference for the paper's Example 1 and Example 2 (issue 13, item 5).
 
 Written from the paper's equations as corrected in docs/errata.md, without reading any of the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # In-process scenario tests: the flight controller against the reference plant.
 # Example 1 and 2 set-ups shared with the integration tests.
 add_library(acs_test_examples STATIC ../support/examples.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scenario text for the scenario tests (test_scenario_loader.cpp, test_scenario_cli.cpp): a
 // small valid scenario as lines, and the edits the tests make to it.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Monte Carlo campaigns through acs_sim's command line: the report is complete and
 // consistent, the success rate meets its stated bound, and any case (the worst) reruns alone
 // from its seed to the same result. ACS_CAMPAIGN_CASES and ACS_PASS_CAMPAIGN_CASES set the

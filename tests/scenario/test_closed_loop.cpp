@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Closed-loop properties against the reference plant: Theorem 1 from many random initial
 // states, the antipodal start, unequal gains, and spin damping that leaves q_B alone.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Example 1 and Example 2 in-process: the flight controller, configured from the
 // task configuration files in config/, against the reference plant.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ground-station pass scenarios (config/scenarios/pass-*.toml) flown in process with the
 // flight controller and the reference plant: the antenna on the station from AOS to LOS
 // within the pointing requirement, the slew onto the pass without a torque step, and the

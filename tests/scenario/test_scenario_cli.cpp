@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_sim end to end through its command line: the paper's examples and the realistic
 // scenario (summary.json, telemetry.csv, plots, determinism), the options, and every kind of
 // bad input (exit code 2, FILE:LINE:COLUMN: key on stderr, nothing run).

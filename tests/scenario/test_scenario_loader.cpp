@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scenario loader without the command line: config/scenarios/*.toml, the schema's forms
 // and defaults, the epoch → Earth rotation angle conversion, and bad files reported as
 // FILE:LINE:COLUMN: key: reason.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scenario loader's table (sim/scenario/src/scenario.cpp kRows): absurd but finite values
 // that used to hang or flood the simulator (issue 12 item 7) are refused at their key, every
 // key is in the generated reference, and files that are not regular files are refused before

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # DDS Security tests (docs/security.md): acs_task, acs_sim and a rogue publisher as real
 # processes over Cyclone DDS on 127.0.0.1 with the secure profile. The fixture security_pki
 # makes a fresh test PKI (config/security/make-pki.sh, tests/security/make-rogues.sh) in the

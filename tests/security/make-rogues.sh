@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The rogue identities of the DDS Security tests, added to a test PKI made by
 # config/security/make-pki.sh OUT_DIR (test only; private keys stay in the build folder):
 #   intruder  real identity CA and permissions CA; may read samples, may not publish torque

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A rogue participant for the DDS Security tests: joins a domain (plain, or with the
 // identity files given) and tries to command torque, and optionally modes, the way an
 // attacker on the bus would. It answers every SensorSample it can read at once with a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DDS Security profile with real processes: acs_task, acs_sim and a rogue publisher over
 // Cyclone DDS on 127.0.0.1. The test PKI (config/security/make-pki.sh and make-rogues.sh) is
 // made fresh by the ctest fixture security_pki in BUILD/tests/security/pki.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Counts every heap allocation made by the process while counting is on: operator new (all
 // forms, through malloc) and the C allocation functions, interposed over glibc's.
 // Link tests/support/alloc_counter.cpp and tests/support/malloc_interposer.cpp into exactly one

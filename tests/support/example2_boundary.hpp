@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Example 2 boundary conditions for Theorem 2's reorientation plan (t0 = 0 s,
 // t1 = 1000 s), shared by the reorientation unit tests and the core benchmarks.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Example 1 and Example 2 set up for the simulation engine, shared by the
 // in-process scenario tests and the DDS integration tests.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "malloc_interposer.hpp"
 
 using acs::test::note_allocation;

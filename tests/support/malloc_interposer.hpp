@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Interposition of glibc's C allocation functions for the allocation counters of the tests
 // (tests/support/alloc_counter.cpp: process-wide, for test_controller; tests/integration/
 // alloc_probe.cpp: the control thread of acs_task_probe, with attribution).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Child processes for the integration tests: spawn, signal, wait with a timeout.
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Controller::step test vectors (vectors.inc, committed), replayed by the host core and by the
 # core built for the Cortex-M7.
 #   hosted build (host, aarch64): gen_target_vectors (writes vectors.inc; target

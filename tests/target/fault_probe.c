@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Cortex-M7 check of the fault path (startup.c): executes an undefined instruction. The
  * UsageFault escalates to HardFault (no configurable fault handler is enabled); the handler
  * must print it over semihosting and exit with status 3. */

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Host tool: writes the Controller::step test vectors, tests/target/vectors.inc.
 //   cmake --build build --target regen_target_vectors
 // (runs gen_target_vectors <source>/tests/target/vectors.inc; without an argument it writes

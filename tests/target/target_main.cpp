@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cortex-M7 test program (bare metal, QEMU -M mps2-an500, semihosting): replays the committed
 // Controller::step test vectors (vectors.inc) through the core built for the target, requires
 // agreement with the host core's results to 1e-12 relative (vector_cases.hpp), and prints

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Host check of the Cortex-M7 test vectors: replays vectors.inc through this build's core and
 // requires the same agreement as the target program (vector_cases.hpp). Fails when the core's
 // results change: then regenerate the vectors (regen_target_vectors) and review the diff.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Test vectors for Controller::step, shared by three programs:
 //   gen_vectors        (host)       writes vectors.inc: inputs and the host core's outputs;
 //   test_vectors_host  (host, ctest) replays vectors.inc through the host core;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The committed test vectors (vectors.inc, written by gen_vectors.cpp) in namespace acs::target.
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # --- core ---
 if(ACS_SANITIZE)
   # ASan owns malloc: the counting interposer cannot sit beside it, so the heap tests are

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctest script: regenerates a configuration reference and compares it with the committed one.
 #   cmake -DCOMMAND="prog;args" -DDOC=docs/x.md -DOUT=build/x.md -DREGEN="how to regenerate" -P check_reference.cmake
 execute_process(COMMAND ${COMMAND} OUTPUT_FILE ${OUT} RESULT_VARIABLE _rc)

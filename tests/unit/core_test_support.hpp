@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The core math tests' own reference implementations, shared by tests/unit/test_core_*.cpp:
 // an explicit scalar-first Hamilton product, the sandwich rotations built on it, random unit
 // vectors and quaternions, 4th-order finite differences and a relative-error assertion.

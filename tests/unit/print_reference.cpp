@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // acs_print_reference task|scenario|events: writes the configuration reference generated from
 // the loader's table (docs/config-reference.md, docs/scenario-reference.md), or the event
 // reference generated from the task's event list (docs/events-reference.md), to stdout. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tests of the simulator's actuator model (sim/engine/src/actuator.cpp): per-axis clip,
 // first-order lag (the applied torque over an interval is the interval mean of the exact
 // exponential response), command timeout.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The task configuration's table (src/task/config.cpp kRows, acs/task/config_schema.hpp):
 // every field validate() can name maps to its key (or fails loudly), the physical bounds of
 // issue 12 (items 3, 4, 11, 13) are refused at the key with file:line:column, the controller's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Controller: parameter validation, input validation, modes, fault handling, no heap.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Core math, part 3: ground-station guidance (45)–(58) with the corrections to (45), (48) and
 // (57) of docs/errata.md. The truth is an orbit propagated with odeint in the INERTIAL frame
 // (two-body, Example 1's elements, converted with the test's own Kepler→Cartesian), turned into

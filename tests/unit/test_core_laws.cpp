@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control laws as flown by acs::Controller, against the test's own rigid-body truth
 // (issue 13, item 5):
 //  - Theorem 1 (34) and Theorem 2 (83) (the printed (75) corrected: + û): the torque M_u of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Core math, part 5: actuator limits and spin damping (include/acs/limits.hpp).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The traditional Lyapunov pointing law (acs/lyapunov_pointing.hpp), the benchmark's peer of
 // Theorem 1: its formulas against independent computations (finite differences of analytic
 // and RK4-integrated motions), the Lyapunov property, the tuning (same ωn and ζ as Theorem 1,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pass prediction (acs/pass_predictor.hpp) against an independent computation: circular
 // two-body orbits written in closed form in the inertial frame, turned into the Earth frame by
 // the Earth angle, and the station's elevation sampled every 0.05 s. And the controller's pass

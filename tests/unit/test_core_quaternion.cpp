@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Core math, part 1: quaternion and frame helpers (include/acs/quaternion.hpp) against an
 // explicit scalar-first Hamilton product written out in the tests (core_test_support.hpp),
 // closed-form rotations and finite differences. Nothing here calls the core to check the core.

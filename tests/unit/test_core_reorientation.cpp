@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Core math, part 4: Theorem 2's reorientation plan (61)–(80), with (66) and (73) as corrected
 // in docs/errata.md.
 // Checks: boundary conditions on x, ẋ and on q̂, dq̂/dt; ẋ, τ, dq̂/dt and û against finite

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Core math, part 2: the unit-vector derivatives (A1)/(A2) and the dynamic model of vector
 // motion (20)–(33), each against an independent computation:
 //  - (A1)/(A2) against finite differences of ξ(t)/‖ξ(t)‖;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The executive as a unit: every gate, timeout, restart and command rule, driven through the
 // in-memory bus with a fake clock (no DDS, no processes). The defects of issue 12 that lived
 // here each have a test below (named in its comment).

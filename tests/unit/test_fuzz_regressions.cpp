@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Regressions for the problems the libFuzzer harnesses (tests/fuzz) found; each crashing
 // input is also in tests/fuzz/corpus/<harness>/regression_*.
 //

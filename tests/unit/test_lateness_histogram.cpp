@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The task's wake-up lateness histogram (src/task/lateness_histogram.hpp): its quantiles
 // against the exact nearest-rank quantiles of the same samples, sorted independently.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Lyapunov peer end to end: the configuration key [stabilization] law (file:line:column
 // errors like every key), and the law flying the paper's Example 1 and the realistic scenario
 // in-process against the reference plant (the same truth as Theorem 1's runs).

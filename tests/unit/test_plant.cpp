@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tests of the reference plant (sim/plant): every check is against an independent fact
 // (conservation law, closed-form solution, an ODE integrated here in another frame, or an
 // explicitly written rotation), never against the plant's own formulas.

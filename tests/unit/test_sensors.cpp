@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Tests of the simulator's sensor models (sim/engine/src/sensors.cpp).
 //
 // Every check is against an independent fact: the truth fed in, a distribution's known moments,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The task's configuration loading (every bad file gives file:line:column, the key and the
 // reason). The executive, its gates and conversions: test_executive.cpp.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Cortex-M7 test board support (QEMU -M mps2-an500): semihosting and a SysTick tick counter.
  * Implemented in startup.c. C and C++. */
 #ifndef ACS_CORTEX_M7_BOARD_H

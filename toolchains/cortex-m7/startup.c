@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 /* Startup code for the Cortex-M7 test programs (QEMU -M mps2-an500, linker script
  * mps2-an500.ld; link with --specs=rdimon.specs -nostartfiles).
  *

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus seam of the ACS task (F´-style typed ports): everything the executive exchanges
 // with the middleware, and nothing else. The executive is written against this interface
 // only; acs::task::DdsBus implements it over Cyclone DDS (acs/task/dds_bus.hpp) and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ACS task configuration: config/acs.toml → a validated parameter set.
 //
 // Parsing uses toml++ header-only with exceptions disabled, and allocates: it runs at init

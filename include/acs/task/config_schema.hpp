@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One table row per configuration key, shared by the task's configuration loader
 // (src/task/config.cpp) and the simulator's scenario loader (sim/scenario): the row declares
 // the key (section, key, the member it fills, type, bounds, unit, whether it is required, its

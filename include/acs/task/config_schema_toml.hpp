@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rows of acs/task/config_schema.hpp applied to toml++ nodes: type and range checks of
 // one key, the rows of one table (missing required keys, unknown keys), and the bounds
 // relative to other keys. Include after <toml++/toml.h> (header-only, TOML_EXCEPTIONS 0, as

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Conversions between the bus messages (acs/task/bus.hpp) and the controller's types. Pure;
 // used by the executive, the simulator's in-process port and the fuzzers.
 #pragma once

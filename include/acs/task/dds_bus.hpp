@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus seam over Cyclone DDS (the controller role of DdsIo): what acs_task runs on.
 // Takes convert the IDL types to the bus messages (idl_convert) and give each sample its
 // writer (publication handle), source timestamp and reception time. Health snapshots go to

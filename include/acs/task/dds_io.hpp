@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cyclone DDS endpoints of the ACS interface (idl/acs.idl), for either side of the bus:
 //   kController (the task): reads SensorSample and ModeCommand, writes TorqueCommand and
 //                           ControllerHealth;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The task's events: what happened, when, how severe, with a few numeric arguments. The
 // executive detects them on the control thread from state it already keeps (the mode the
 // health reports, the controller's counters, the link, the sample gate) and hands each to

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The ACS task's executive: moves data between the bus and the controller and keeps time.
 // The controller computes; the executive only schedules, gates what arrives and reports. It
 // is written against the bus seam (acs/task/bus.hpp) and a clock, so the same code runs over

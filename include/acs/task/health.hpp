@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Task health: the counters and timing the executive keeps (F Prime rate-group style: cycle
 // slips and max execution time), published as ControllerHealth.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Publishes ControllerHealth and the task's events from a thread of its own (the telemetry
 // thread), so that the control thread never waits on, or allocates in, the telemetry path:
 // Cyclone's serializer grows its buffer (realloc) for samples larger than 128 bytes, and

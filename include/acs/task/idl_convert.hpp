@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one conversion between the IDL types (idlc-generated, idl/acs.idl) and the bus
 // messages (acs/task/bus.hpp). Pure, no allocation. Used by the task's DDS bus, the
 // simulator's DDS bridge and the tools. The health counters are converted from the list in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The bus seam in fixed-size memory (no heap, no threads, no clock of its own): the
 // controller's side is acs::task::Bus; the other side (the simulator's in-process port, the
 // unit tests, the fuzzers) pushes samples and commands with the writer identity and source

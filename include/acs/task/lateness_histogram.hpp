@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Wake-up lateness of the realtime loop as a fixed-size histogram (no heap, O(1) add):
 // 1 µs bins below 2 ms, 100 µs bins below 100 ms, one overflow bin. Quantiles are the upper
 // edge of the bin that holds the nearest-rank sample (so at most one bin width above the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The task's log lines on stderr, each with its syslog priority as a "<N>" prefix when
 // stderr is the journal (systemd sets JOURNAL_STREAM to its device and inode; journald then
 // files the line at that priority, so `journalctl -p warning` works) and without it on a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Per-writer accounting of sensor samples and mode commands, before the controller sees them.
 // Pure logic, no I/O and no clock of its own: the executive passes the reception time in.
 //

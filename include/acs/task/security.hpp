@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DDS Security profile of the ACS bus (docs/security.md), checked before any
 // DDS entity exists. Init-time only: OpenSSL allocates; nothing here runs in a control loop.
 //

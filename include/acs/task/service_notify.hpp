@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // systemd's service notification protocol (sd_notify(3)), for acs_task as a Type=notify
 // unit: READY=1 after init, WATCHDOG=1 while the control loop advances, STOPPING=1 on
 // shutdown, STATUS=... for `systemctl status`. The protocol is one datagram per message on

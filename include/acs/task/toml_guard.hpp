@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A guard in front of toml++ 3.3.0 (Debian 12's libtomlplusplus-dev), shared by the task's
 // configuration loader and the simulator's scenario loader.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reference plant (truth model): see acs_sim/plant.hpp for the conventions.
 #include "acs_sim/plant.hpp"
 

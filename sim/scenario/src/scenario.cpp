@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scenario loader. Every key of a scenario file is one row of kRows below
 // (acs/task/config_schema.hpp, shared with the task's loader): section, key, member, type,
 // bounds, unit, required, default, description. The file is checked in three passes: the

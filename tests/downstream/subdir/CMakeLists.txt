@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A parent project that consumes acs through add_subdirectory (tests/downstream/run.sh):
 #   cmake -S tests/downstream/subdir -B B [-DACS_SOURCE_DIR=<acs source tree>]
 #   cmake --build B && B/acs_downstream

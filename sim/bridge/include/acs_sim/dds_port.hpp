@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The controller across DDS, from the simulator's side (the plant role of acs::task::DdsIo).
 //   lockstep: each SensorSample is published and the TorqueCommand that answers its sequence
 //             number is awaited (reply timeout → no reply, counted; the actuator timeout

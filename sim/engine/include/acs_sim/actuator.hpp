@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Actuator model: per-axis torque limit, first-order lag, and a command timeout after which
 // the applied torque goes to zero. Ideal by default (no lag, 1 s timeout) but never without a
 // limit: the default limit is kDefaultTorqueLimitNm per axis (10 N·m, the class of the largest

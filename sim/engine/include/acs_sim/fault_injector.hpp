@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fault injection between the simulator and a controller across a bus (issue: robustness).
 // FaultInjectingPort wraps the port to the task and, from its own seeded generator, does to
 // the sample stream what a bad link or a bad sensor would do:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The flight task linked into the simulator: the real acs::task::Executive (the same code
 // acs_task runs over DDS) on the in-memory bus, in lockstep, with the simulated time as its
 // clock. Each exchange pushes one SensorSample, runs one lockstep cycle and takes the torque

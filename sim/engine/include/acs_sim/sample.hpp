@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What crosses the controller boundary, on the simulator side. The fields mirror the DDS
 // types (idl/acs.idl): a SensorSample per control step, a TorqueReply in answer.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Sensor models. Each sensor has its own update rate, latency and dropout probability; all
 // are ideal by default (rate 0 = every control step, no latency, no noise, no dropouts), so
 // the paper's examples run on perfect data.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulation loop: the simulator owns time (NASA 42 style). Each control step
 //   truth → sensors → SensorSample → controller (in-process or DDS) → TorqueReply
 //   → actuator → plant propagated over the control period with the torque held constant.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reference plant (truth model) for the simulator and the scenario tests.
 //
 // Rigid-body attitude motion and centre-of-mass orbit motion, integrated with Boost.Odeint

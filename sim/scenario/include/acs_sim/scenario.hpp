@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scenario files (config/scenarios/*.toml) → a SimulationConfig plus the controller
 // configuration the scenario names. Host code: toml++ header-only, ordinary C++.
 //
