@@ -234,7 +234,7 @@ void print_health(const acs_msg_ControllerHealth& h, bool json) {
     const bool never = m.task.cycles == 0 && m.task.link_losses == 0;
     std::printf("link              %s\n", m.task.link_ok ? "ok"
                                          : never        ? "no sample yet (torque zero)"
-                                                        : "LOST (SAFE, torque zero)");
+                                                        : "no valid sample within the timeout (SAFE, torque zero)");
     std::printf("last status       %s\n", acs::to_string(static_cast<acs::Status>(m.last_status)));
     std::printf("psi               %.6f deg\n", m.psi_rad * kDeg);
     std::printf("time to go        %.3f s\n", m.time_to_go_s);

@@ -128,6 +128,7 @@ const char* to_string(EventCause c) noexcept {
     case EventCause::kRecovery: return "recovery";
     case EventCause::kPlanRefused: return "plan-refused";
     case EventCause::kAutomatic: return "automatic";
+    case EventCause::kStreamEnded: return "stream-ended";
   }
   return "?";
 }
@@ -225,6 +226,10 @@ int format_event(const EventMsg& e, char* out, std::size_t size) noexcept {
       break;
     case EventCode::kEventsDropped:
       std::snprintf(args, sizeof args, "dropped=%lld", static_cast<long long>(a[0]));
+      break;
+    case EventCode::kStreamEnded:
+      std::snprintf(args, sizeof args, "writer=%llx silent=%.3f s",
+                    static_cast<unsigned long long>(a[0]), x[0]);
       break;
     case EventCode::kNone:
     default:

@@ -148,7 +148,8 @@ void Executive::observe(EventCause context) noexcept {
   const Mode now_mode = reported_mode();
   if (now_mode != r.mode) {
     EventCause cause = context;
-    if (c.safe_entries > r.safe_entries && context != EventCause::kLinkLoss) {
+    if (c.safe_entries > r.safe_entries && context != EventCause::kLinkLoss &&
+        context != EventCause::kStreamEnded) {
       cause = EventCause::kInputFault;
     } else if (c.recoveries > r.recoveries) {
       cause = EventCause::kRecovery;
@@ -378,8 +379,15 @@ void Executive::check_link(std::int64_t now) noexcept {
   // the first sample there was no stream to lose, and the first one starts the controller as
   // it would have within the timeout (a run must not depend on how long its simulator took
   // to start). Meanwhile the torque is zero and the health says SAFE, as for a loss.
+  // A writer that left the bus (deleted: a simulator that finished, a driver stopped) is an
+  // end of the stream, not a loss; one still matched but silent (a crash within its lease, a
+  // partition, a hung driver) is a loss. Both make SAFE the same way.
   const double silent_s = static_cast<double>(now - last_valid_rx_ns_) * 1e-9;
-  if (ever_committed_) {
+  const bool ended = ever_committed_ && gate_.has_active() && !bus_->writer_alive(gate_.active_writer());
+  if (ended) {
+    ++health_.stream_ends;
+    controller_.declare_input_loss();
+  } else if (ever_committed_) {
     ++health_.link_losses;
     controller_.declare_input_loss();
   } else {
@@ -387,13 +395,16 @@ void Executive::check_link(std::int64_t now) noexcept {
   }
   health_.link_ok = false;
   lost_announced_ = true;
-  if (ever_committed_) {
+  if (ended) {
+    emit(EventCode::kStreamEnded, {static_cast<std::int64_t>(gate_.active_writer()), 0, 0, 0},
+         {silent_s, 0.0});
+  } else if (ever_committed_) {
     emit(EventCode::kLinkLost, {static_cast<std::int64_t>(health_.link_losses), 0, 0, 0},
          {silent_s, 0.0});
   } else {
     emit(EventCode::kNoSamplesYet, {0, 0, 0, 0}, {silent_s, 0.0});
   }
-  observe(EventCause::kLinkLoss);
+  observe(ended ? EventCause::kStreamEnded : EventCause::kLinkLoss);
   publish_zero_torque();
   publish_health();
 }

@@ -41,9 +41,9 @@ int main(int argc, char** argv) {
 #undef ACS_EVENT_ROW
     std::printf(
         "\nCauses (`SAFE_ENTERED` a0, `SAFE_EXITED` a0, `MODE_CHANGED` a2):");
-    for (int c = 1; c <= 6; ++c) {
+    for (int c = 1; c <= 7; ++c) {
       std::printf(" %d %s%s", c, acs::task::to_string(static_cast<acs::task::EventCause>(c)),
-                  c < 6 ? "," : ".\n");
+                  c < 7 ? "," : ".\n");
     }
     std::printf(
         "\nModes: 0 STANDBY, 1 STABILIZE, 2 REORIENT, 3 SAFE. `writer` is the publication handle\n"

@@ -745,6 +745,31 @@ TEST(ExecutiveEvents, LinkLossAndRecoveryCarryTheirCausesAndDurations) {
   EXPECT_EQ(r.health().link_losses, 1u);
 }
 
+TEST(ExecutiveEvents, AWriterThatLeftTheBusEndsTheStreamItIsNoLinkLoss) {
+  Rig r;
+  for (int i = 0; i < 20; ++i) r.good_step();
+  (void)take_events(r);
+  // The simulator finished: its writer is gone (deleted), then the timeout passes.
+  r.bus->disconnect_writer(kSensor);
+  for (int i = 0; i < 15; ++i) {
+    r.advance(kPeriod);
+    r.exec->lockstep_cycle();
+  }
+  std::vector<EventMsg> ev = take_events(r);
+  EXPECT_EQ(count(ev, EventCode::kLinkLost), 0);
+  ASSERT_EQ(count(ev, EventCode::kStreamEnded), 1);
+  EXPECT_EQ(find_event(ev, EventCode::kStreamEnded)->a[0], static_cast<std::int64_t>(kSensor));
+  EXPECT_EQ(find_event(ev, EventCode::kStreamEnded)->severity, Severity::kNotice);
+  ASSERT_EQ(count(ev, EventCode::kSafeEntered), 1);  // the torque is zero all the same
+  EXPECT_EQ(find_event(ev, EventCode::kSafeEntered)->a[0],
+            static_cast<std::int64_t>(EventCause::kStreamEnded));
+  EXPECT_EQ(r.health().link_losses, 0u);
+  EXPECT_EQ(r.health().stream_ends, 1u);
+  EXPECT_FALSE(r.health().link_ok);
+  EXPECT_EQ(r.exec->last_health().mode, static_cast<std::uint8_t>(Mode::kSafe));
+  // A silent writer that is still on the bus is a loss (the test above), not an end.
+}
+
 TEST(ExecutiveEvents, InvalidInputsLatchSafeWithTheInputFaultCause) {
   TaskConfig c = config();
   Rig r(c);

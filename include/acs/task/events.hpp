@@ -54,7 +54,9 @@ const char* to_string(Severity s) noexcept;
   X(kLoopStalled, 22, kError, "control loop not advancing (watchdog pings withheld): x0 s "   \
                               "since it last advanced")                                       \
   X(kLoopResumed, 23, kNotice, "control loop advancing again: x0 s it was stalled")           \
-  X(kEventsDropped, 24, kWarning, "events lost to a full queue: a0 count")
+  X(kEventsDropped, 24, kWarning, "events lost to a full queue: a0 count")                    \
+  X(kStreamEnded, 25, kNotice, "the active sensor writer left the bus (deleted, not silent): " \
+                               "a0 writer, x0 s since its last valid sample")
 
 enum class EventCode : std::uint16_t {
   kNone = 0,
@@ -75,6 +77,7 @@ enum class EventCause : std::uint8_t {
   kRecovery = 4,     // valid inputs for valid_steps_to_recover steps
   kPlanRefused = 5,  // a REORIENT the planner refused (the controller stabilizes instead)
   kAutomatic = 6,    // the controller's own logic otherwise
+  kStreamEnded = 7,  // the sensor writer left the bus (a simulator that finished)
 };
 const char* to_string(EventCause c) noexcept;
 

@@ -39,7 +39,8 @@
   X(link_losses, std::uint64_t, "sample timeouts after samples had arrived (-> SAFE)")         \
   X(startup_timeouts, std::uint64_t, "no valid sample within the timeout since start")        \
   X(events, std::uint64_t, "events handed to the bus (acs/task/events.hpp)")                  \
-  X(events_dropped, std::uint64_t, "events the bus could not take (a full queue): lost")
+  X(events_dropped, std::uint64_t, "events the bus could not take (a full queue): lost")       \
+  X(stream_ends, std::uint64_t, "sample timeouts after the active sensor writer left the bus")
 
 namespace acs::task {
 
