@@ -157,6 +157,9 @@ int run_over_dds(const Options& o, const ScenarioSpec& spec) {
   run_steps(o, spec, st);
   remote.drain_health(0.3);
   fill_dds_info(remote.stats(), st.info.wall_s, d);
+  // Off the bus before the outputs (telemetry, plots take seconds): the task sees the
+  // writer leave and reports the end of the stream instead of a link loss.
+  remote.close();
 
   // Fault injection: what the task counted against what the simulator predicts.
   TaskCounts task_counts;

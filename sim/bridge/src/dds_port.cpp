@@ -110,6 +110,11 @@ bool DdsPort::prepare_security(const std::string& dir, DdsPortConfig& cfg, std::
 
 DdsPort::~DdsPort() { stop_operator(); }
 
+void DdsPort::close() {
+  stop_operator();
+  io_.close();
+}
+
 // The child: one operator participant, ModeCommands from the pipe until it closes.
 bool DdsPort::start_operator(std::string* error) {
   int cmd[2];

@@ -115,6 +115,9 @@ class DdsPort final : public ControllerPort {
   DdsPort(const DdsPort&) = delete;
   DdsPort& operator=(const DdsPort&) = delete;
   ~DdsPort() override;
+  // Leaves the bus (the operator participant too): the task sees the sample writer go, so
+  // its sample timeout is the stream's end, not a link loss. stats() stay readable.
+  void close();
   // The secure profile from a PKI folder (acs::task::SecurityProfile): checks the actuator
   // and operator identities and the controller's certificate, fills cfg. false + reason.
   static bool prepare_security(const std::string& dir, DdsPortConfig& cfg, std::string* error);
