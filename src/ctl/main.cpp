@@ -30,6 +30,7 @@
 #include "acs/task/dds_io.hpp"
 #include "acs/task/events.hpp"
 #include "acs/task/idl_convert.hpp"
+#include "acs/task/parse.hpp"
 #include "acs/task/security.hpp"
 #include "acs/version.hpp"
 
@@ -99,25 +100,6 @@ bool parse_double(const char* s, double& out) {
   errno = 0;
   const double v = std::strtod(s, &end);
   if (errno != 0 || end == s || *end != '\0' || !std::isfinite(v)) {
-    return false;
-  }
-  out = v;
-  return true;
-}
-
-bool parse_domain(const char* s, unsigned long& out) {
-  if (s == nullptr || *s == '\0') {
-    return false;
-  }
-  for (const char* c = s; *c != '\0'; ++c) {
-    if (*c < '0' || *c > '9') {
-      return false;
-    }
-  }
-  errno = 0;
-  char* end = nullptr;
-  const unsigned long v = std::strtoul(s, &end, 10);
-  if (errno != 0 || *end != '\0' || v > 230) {
     return false;
   }
   out = v;
@@ -423,7 +405,7 @@ int main(int argc, char** argv) {
   const char* config_path = nullptr;
   const char* security_dir = nullptr;
   bool have_domain = false;
-  unsigned long domain = 0;
+  std::uint64_t domain = 0;
   double timeout_s = 5.0;
   int i = 1;
   for (; i < argc; ++i) {
@@ -432,7 +414,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(a, "--config") == 0 && has_value) {
       config_path = argv[++i];
     } else if (std::strcmp(a, "--domain") == 0 && has_value) {
-      if (!parse_domain(argv[++i], domain)) {
+      if (!acs::task::parse_decimal(argv[++i], 230, domain)) {
         std::fprintf(stderr, "acs_ctl: --domain: expected an integer 0..230, got '%s'\n", argv[i]);
         return kExitUsage;
       }

@@ -7,7 +7,7 @@ target_link_libraries(acs_task_config PUBLIC acs::core)
 
 # The executive and the bus seam's fixed-size memory implementation: no DDS, so the
 # simulator's in-process runs, the unit tests and the fuzzers drive the real executive.
-add_library(acs_task_exec STATIC executive.cpp sample_gate.cpp convert.cpp in_memory_bus.cpp
+add_library(acs_task_exec STATIC executive.cpp sample_gate.cpp convert.cpp in_memory_bus.cpp parse.cpp
                           events.cpp log.cpp service_notify.cpp)
 add_library(acs::task_exec ALIAS acs_task_exec)
 target_include_directories(acs_task_exec PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -51,7 +51,6 @@ bool HealthPublisher::submit_event(const EventMsg& e) noexcept {
     ++event_count_;
   } else {
     ++event_sequence_;  // the number is used up: a reader sees the gap
-    ++events_dropped_;
     ++dropped_unreported_;
   }
   pthread_cond_signal(&cond_);
@@ -88,12 +87,8 @@ void HealthPublisher::run() noexcept {
         dropped_unreported_ = 0;
       }
       pthread_mutex_unlock(&mutex_);
-      if (io_->write_event(to_idl(ev))) {
-        ++events_published_;
-      }
-      if (log_events_) {
-        log_event(ev);
-      }
+      (void)io_->write_event(to_idl(ev));  // a failed write is still logged below
+      log_event(ev);
       pthread_mutex_lock(&mutex_);
       continue;
     }

@@ -95,8 +95,6 @@ void log_init(const char* program) noexcept {
   }
 }
 
-bool log_priority_prefix() noexcept { return g_prefix; }
-
 void log_line(Severity s, const char* fmt, ...) noexcept {
   va_list ap;
   va_start(ap, fmt);

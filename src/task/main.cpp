@@ -20,6 +20,7 @@
 #include "acs/task/events.hpp"
 #include "acs/task/executive.hpp"
 #include "acs/task/log.hpp"
+#include "acs/task/parse.hpp"
 #include "acs/task/security.hpp"
 #include "acs/task/service_notify.hpp"
 #include "acs/version.hpp"
@@ -63,26 +64,6 @@ void usage(std::FILE* f) {
                "journal).\n");
 }
 
-// Decimal digits only (no sign, no space, no base prefix), at most `max`.
-bool parse_uint(const char* s, unsigned long max, unsigned long& out) {
-  if (s == nullptr || *s == '\0') {
-    return false;
-  }
-  for (const char* c = s; *c != '\0'; ++c) {
-    if (*c < '0' || *c > '9') {
-      return false;
-    }
-  }
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long v = std::strtoul(s, &end, 10);
-  if (errno != 0 || *end != '\0' || v > max || s[0] == '-') {
-    return false;
-  }
-  out = v;
-  return true;
-}
-
 // The configuration file's FNV-1a 64 fingerprint (init time), 0 if it cannot be read.
 std::uint64_t file_fingerprint(const char* path) {
   std::FILE* f = std::fopen(path, "rb");
@@ -108,8 +89,8 @@ int main(int argc, char** argv) {
   bool lockstep = false;
   bool check_only = false;
   bool have_domain = false;
-  unsigned long domain = 0;
-  unsigned long probe_warmup = 0;
+  std::uint64_t domain = 0;
+  std::uint64_t probe_warmup = 0;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -118,13 +99,13 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(a, "--domain") == 0 && has_value) {
       // 0..230: the domains Cyclone DDS can map to ports (232 is its limit) that the
       // security permissions also grant (config/security/permissions: 0..230).
-      if (!parse_uint(argv[++i], 230, domain)) {
+      if (!acs::task::parse_decimal(argv[++i], 230, domain)) {
         log_line(Severity::kError, "--domain: expected an integer 0..230, got '%s'", argv[i]);
         return 2;
       }
       have_domain = true;
     } else if (std::strcmp(a, "--alloc-probe-warmup") == 0 && has_value) {
-      if (!parse_uint(argv[++i], 1000000000UL, probe_warmup)) {
+      if (!acs::task::parse_decimal(argv[++i], 1000000000ULL, probe_warmup)) {
         log_line(Severity::kError, "--alloc-probe-warmup: expected a count, got '%s'", argv[i]);
         return 2;
       }

@@ -11,6 +11,7 @@
 #include <ctime>
 
 #include "acs/task/log.hpp"
+#include "acs/task/parse.hpp"
 
 namespace acs::task {
 
@@ -20,26 +21,6 @@ std::int64_t monotonic_now_ns() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
-}
-
-// Decimal digits only, no sign; false if empty, not a number, or above max.
-bool parse_u64(const char* s, std::uint64_t max, std::uint64_t& out) noexcept {
-  if (s == nullptr || *s == '\0') {
-    return false;
-  }
-  std::uint64_t v = 0;
-  for (const char* c = s; *c != '\0'; ++c) {
-    if (*c < '0' || *c > '9') {
-      return false;
-    }
-    const auto d = static_cast<std::uint64_t>(*c - '0');
-    if (v > (max - d) / 10) {
-      return false;
-    }
-    v = v * 10 + d;
-  }
-  out = v;
-  return true;
 }
 
 }  // namespace
@@ -75,7 +56,7 @@ bool ServiceNotifier::open_from_environment(char* err, std::size_t err_size) noe
   const char* usec = std::getenv("WATCHDOG_USEC");
   if (usec != nullptr && *usec != '\0') {
     std::uint64_t v = 0;
-    if (!parse_u64(usec, 3'600'000'000ULL, v) || v == 0) {
+    if (!parse_decimal(usec, 3'600'000'000ULL, v) || v == 0) {
       std::snprintf(err, err_size, "WATCHDOG_USEC='%s': expected microseconds 1..3600000000", usec);
       close();
       return false;
@@ -83,7 +64,7 @@ bool ServiceNotifier::open_from_environment(char* err, std::size_t err_size) noe
     const char* wpid = std::getenv("WATCHDOG_PID");
     std::uint64_t pid = 0;
     const bool ours = wpid == nullptr || *wpid == '\0' ||
-                      (parse_u64(wpid, 4'194'304ULL, pid) && pid == static_cast<std::uint64_t>(getpid()));
+                      (parse_decimal(wpid, 4'194'304ULL, pid) && pid == static_cast<std::uint64_t>(getpid()));
     watchdog_usec_ = ours ? static_cast<std::int64_t>(v) : 0;
   }
   return true;

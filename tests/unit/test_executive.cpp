@@ -16,6 +16,7 @@
 
 #include "acs/task/convert.hpp"
 #include "acs/task/events.hpp"
+#include "acs/task/parse.hpp"
 #include "acs/task/executive.hpp"
 #include "acs/task/in_memory_bus.hpp"
 #include "acs/task/sample_gate.hpp"
@@ -930,6 +931,25 @@ TEST(Events, EveryCodeHasANameASeverityAndALine) {
   std::memset(tiny, 'x', sizeof tiny);
   format_event(e, tiny, sizeof tiny);
   EXPECT_EQ(tiny[7], '\0');
+}
+
+TEST(ParseDecimal, DigitsOnlyWithinTheBoundNoOverflow) {
+  std::uint64_t v = 7;
+  EXPECT_TRUE(parse_decimal("230", 230, v));
+  EXPECT_EQ(v, 230u);
+  EXPECT_TRUE(parse_decimal("0", 0, v));
+  EXPECT_EQ(v, 0u);
+  EXPECT_TRUE(parse_decimal("18446744073709551615", UINT64_MAX, v));
+  EXPECT_EQ(v, UINT64_MAX);
+  v = 7;
+  for (const char* bad : {"231", "", " 5", "5 ", "+5", "-1", "0x5", "1e3", "18446744073709551616",
+                          "99999999999999999999999"}) {
+    EXPECT_FALSE(parse_decimal(bad, bad[0] == '1' && bad[1] == '8' ? UINT64_MAX : 230, v)) << bad;
+  }
+  EXPECT_FALSE(parse_decimal(nullptr, 230, v));
+  EXPECT_FALSE(parse_decimal("5", 4, v));
+  EXPECT_FALSE(parse_decimal("1", 0, v));
+  EXPECT_EQ(v, 7u);  // untouched on refusal
 }
 
 TEST(Events, Fnv1a64MatchesItsPublishedVectors) {

@@ -115,8 +115,6 @@ class DdsBus final : public Bus {
   std::uint32_t torque_readers_matched() noexcept override;
 
   const OutputThread& output() const noexcept { return output_; }
-  const HealthPublisher& telemetry() const noexcept { return health_pub_; }
-  void set_log_events(bool on) noexcept { health_pub_.set_log_events(on); }
 
  private:
   DdsIo* io_ = nullptr;

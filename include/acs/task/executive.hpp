@@ -81,7 +81,6 @@ class Executive {
   Mode reported_mode() const noexcept;
   // Passes of the control loop so far (run_realtime / run_lockstep; each tick or wait). Read
   // by the service watchdog on another thread: it pings systemd only while this advances.
-  std::uint64_t loop_passes() const noexcept { return loop_passes_.load(std::memory_order_relaxed); }
   const std::atomic<std::uint64_t>& loop_pass_counter() const noexcept { return loop_passes_; }
 
   const TaskHealth& health() const noexcept { return health_; }

@@ -38,13 +38,9 @@ class HealthPublisher {
   void submit(const acs_msg_ControllerHealth& h) noexcept;
   // Queues an event (numbered here; e.sequence is ignored). false: the FIFO was full, lost.
   bool submit_event(const EventMsg& e) noexcept;
-  // Whether events are also written on stderr (default true).
-  void set_log_events(bool on) noexcept { log_events_ = on; }
 
   std::uint64_t published() const noexcept { return published_; }
   std::uint64_t replaced() const noexcept { return replaced_; }  // overwritten before sent
-  std::uint64_t events_published() const noexcept { return events_published_; }
-  std::uint64_t events_dropped() const noexcept { return events_dropped_; }
 
  private:
   static void* thread_main(void* self) noexcept;
@@ -62,13 +58,10 @@ class HealthPublisher {
   std::uint32_t event_head_ = 0;
   std::uint32_t event_count_ = 0;
   std::uint64_t event_sequence_ = 0;
-  std::uint64_t dropped_unreported_ = 0;
-  bool log_events_ = true;
+  std::uint64_t dropped_unreported_ = 0;  // lost since the last EVENTS_DROPPED
   // Written by the telemetry thread, read after stop() (or approximately while it runs).
   std::uint64_t published_ = 0;
   std::uint64_t replaced_ = 0;
-  std::uint64_t events_published_ = 0;
-  std::uint64_t events_dropped_ = 0;  // under mutex_
 };
 
 }  // namespace acs::task

@@ -17,8 +17,6 @@ inline constexpr std::size_t kMaxLogLine = 2048;
 
 // Decides the prefix from the environment and sets the program name ("acs_task"). Init time.
 void log_init(const char* program) noexcept;
-// Whether lines carry the "<N>" prefix (after log_init).
-bool log_priority_prefix() noexcept;
 // "<4>acs_task: " + the formatted text + "\n".
 void log_line(Severity s, const char* fmt, ...) noexcept __attribute__((format(printf, 2, 3)));
 // The event as a log line at its severity ("acs_task: event #3 t=... SAFE_ENTERED ...").
