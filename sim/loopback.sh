@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # The main job: a scenario across two processes over Cyclone DDS on loopback.
-#   sim/loopback.sh [SCENARIO] [--realtime] [--secure] [--time-scale X] [acs_sim options...]
+#   sim/loopback.sh [SCENARIO] [--realtime] [--secure | --shm] [--time-scale X] [acs_sim options...]
 #     SCENARIO   default config/scenarios/example1.toml (the paper's Example 1)
 #     --realtime acs_task on its own fixed-rate clock, acs_sim paced by the wall clock
 #                (default: lockstep, the simulator owns time)
@@ -9,6 +9,10 @@
 #                ACS_SECURITY_DIR (a team's own), or else a test PKI made once in
 #                BUILD_DIR/security by config/security/make-pki.sh;
 #                config/security/cyclonedds-secure-loopback.xml; both programs with --security
+#     --shm      Cyclone's shared-memory transport (iceoryx) for the samples and torques:
+#                config/cyclonedds-shm.xml, both programs with --shared-memory, a private
+#                iox-roudi daemon for the run (sim/with-roudi.sh: mount and IPC namespaces,
+#                root or user namespaces); discovery and the other topics stay on UDP
 # Installs what is missing, builds, starts acs_task with the controller configuration the
 # scenario names on a private DDS domain, runs acs_sim against it, prints the summary (Ψ0,
 # final Ψ, settle time, peak torque, round trips, sample→torque latency, cycle slips), writes
@@ -20,7 +24,8 @@
 # Environment: BUILD_DIR (default build), ACS_DOMAIN (default: from the process id, 100..199),
 # ACS_DDS_TAG (default: random per run), ACS_LOOPBACK_OUT (default out/<scenario>),
 # ACS_LOOPBACK_NO_BUILD=1 (use the programs as built: no install, no build; for tests),
-# ACS_TASK_EXE, ACS_SIM_EXE (default: in BUILD_DIR).
+# ACS_TASK_EXE, ACS_SIM_EXE (default: in BUILD_DIR), ACS_CYCLONEDDS_FRAGMENT (Cyclone XML
+# appended to CYCLONEDDS_URI, e.g. <Tracing>...</Tracing>).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
@@ -33,11 +38,13 @@ fi
 mode=dds-lockstep
 task_mode=--lockstep
 secure=0
+shm=0
 sim_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --realtime) mode=dds-realtime; task_mode=""; shift ;;
     --secure) secure=1; shift ;;
+    --shm) shm=1; shift ;;
     *) sim_args+=("$1"); shift ;;
   esac
 done
@@ -57,7 +64,7 @@ out=${ACS_LOOPBACK_OUT:-out/$name}
 mkdir -p "$out"
 domain=${ACS_DOMAIN:-$(( 100 + $$ % 100 ))}
 tag=${ACS_DDS_TAG:-acs-loopback-$(id -u)-$$-$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')}
-tag_xml="<Discovery><Tag>$tag</Tag></Discovery>"
+tag_xml="<Discovery><Tag>$tag</Tag></Discovery>${ACS_CYCLONEDDS_FRAGMENT:+,$ACS_CYCLONEDDS_FRAGMENT}"
 export CYCLONEDDS_URI="file://$root/config/cyclonedds-loopback.xml,$tag_xml"
 security_args=()
 if [ "$secure" -eq 1 ]; then
@@ -71,8 +78,25 @@ if [ "$secure" -eq 1 ]; then
   echo "loopback: DDS Security profile from $ACS_SECURITY_DIR"
 fi
 
+shm_args=()
+if [ "$shm" -eq 1 ]; then
+  if [ "$secure" -eq 1 ]; then
+    echo "loopback: --shm and --secure together are not supported (DDS Security does not cover the shared-memory path)" >&2
+    exit 2
+  fi
+  if [ "${ACS_ROUDI_INNER:-}" != 1 ]; then  # once, around the whole run
+    exec env ACS_KEEP_PATHS="$build $out ${ACS_KEEP_PATHS:-}" ACS_LOOPBACK_NO_BUILD=1 \
+      ACS_DOMAIN="$domain" ACS_DDS_TAG="$tag" ACS_LOOPBACK_OUT="$out" ACS_TASK_EXE="$task" ACS_SIM_EXE="$sim" \
+      "$root/sim/with-roudi.sh" "$root/sim/loopback.sh" "$scenario" --shm \
+      $([ "$mode" = dds-realtime ] && echo --realtime) "${sim_args[@]}"
+  fi
+  export CYCLONEDDS_URI="file://$root/config/cyclonedds-shm.xml,$tag_xml"
+  shm_args=(--shared-memory)
+  echo "loopback: shared-memory transport (iceoryx, private iox-roudi)"
+fi
+
 echo "loopback: $scenario ($mode) on DDS domain $domain, discovery tag $tag; controller configuration $config"
-"$task" --config "$config" --domain "$domain" $task_mode "${security_args[@]}" >"$out/task.log" 2>&1 &
+"$task" --config "$config" --domain "$domain" $task_mode "${security_args[@]}" "${shm_args[@]}" >"$out/task.log" 2>&1 &
 task_pid=$!
 cleanup() {
   if kill -0 "$task_pid" 2>/dev/null; then
@@ -84,7 +108,7 @@ cleanup() {
 trap cleanup EXIT
 
 set +e
-"$sim" --scenario "$scenario" --controller "$mode" --domain "$domain" --out "$out" "${security_args[@]}" "${sim_args[@]}"
+"$sim" --scenario "$scenario" --controller "$mode" --domain "$domain" --out "$out" "${security_args[@]}" "${shm_args[@]}" "${sim_args[@]}"
 rc=$?
 set -e
 kill -TERM "$task_pid"

@@ -24,6 +24,7 @@ packages=(
   help2man dpkg-dev file        # packaging: man pages from --help, cpack -G DEB (dpkg-shlibdeps,
                                 #   dpkg-architecture; file: CPack finds the ELF files to strip)
   systemd                       # packaging: systemd-analyze verify of the unit (no heavy deps)
+  iceoryx                       # shared-memory loopback: iox-roudi (sim/with-roudi.sh)
 )
 
 if [ $# -gt 0 ]; then

@@ -169,6 +169,10 @@ int parse_options(int argc, char** argv, Options& o) {
                  "the task must use the same one and the same CYCLONEDDS_URI")
       ->type_name("N")
       ->check(CLI::Range(0, 230));
+  app.add_flag("--shared-memory", o.shared_memory,
+               "dds-*: as [dds] shared_memory = true in the controller config (Cyclone's "
+               "shared-memory transport with config/cyclonedds-shm.xml and iox-roudi; the task "
+               "needs the same: sim/loopback.sh --shm)");
   app.add_option("--time-scale", o.time_scale, "dds-realtime: simulated seconds per wall second")
       ->type_name("X")
       ->check(CLI::Range(0.01, 100.0))
@@ -378,6 +382,9 @@ bool apply_options(Options& o, ScenarioSpec& spec, std::string* error) {
   if (!o.security_dir.empty() && o.faults.second_controller_rate > 0.0) {
     return fail("--fault-second-controller is for the plain bus (on the secure profile the "
                 "simulator's pin refuses another controller before it is counted)");
+  }
+  if (o.shared_memory && !o.dds()) {
+    return fail("--shared-memory needs --controller dds-lockstep or dds-realtime");
   }
   if (!o.security_dir.empty() && !o.dds()) {
     return fail("--security needs --controller dds-lockstep or dds-realtime");

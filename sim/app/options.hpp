@@ -33,6 +33,7 @@ struct Options {
   std::string controller = "in-process";  // in-process | dds-lockstep | dds-realtime
   std::string psi_scale = "both";
   int domain = -1;
+  bool shared_memory = false;  // as [dds] shared_memory = true in the controller configuration
   double time_scale = 1.0;
   double reply_timeout_s = 2.0;
   double connect_timeout_s = 30.0;

@@ -220,6 +220,11 @@ bool write_summary(const std::string& path, const ScenarioSpec& spec, const Summ
         {"round_trip_max_s", d.lockstep ? json(d.round_trip_max_s) : json(nullptr)},
         {"cycles_per_s", d.lockstep ? json(d.cycles_per_s) : json(nullptr)},
     };
+    json stages = json::object();
+    for (const DdsInfo::Stage& sg : d.stages) {
+      stages[sg.name] = {{"p50_s", sg.p50_s}, {"p99_s", sg.p99_s}};
+    }
+    dds["round_trip_stages"] = d.lockstep ? stages : json(nullptr);
     dds["controller"] = {
         {"torque_writers_seen", d.torque_writers_seen},
         {"controller_switches", d.controller_switches},

@@ -67,6 +67,13 @@ struct DdsInfo {
   double round_trip_p99_s = 0.0;
   double round_trip_max_s = 0.0;
   double cycles_per_s = 0.0;        // lockstep: control cycles per wall second
+  // Lockstep: where a round trip goes (DdsPortStats::stage_*), p50 and p99, s; empty if none.
+  struct Stage {
+    const char* name = "";
+    double p50_s = 0.0;
+    double p99_s = 0.0;
+  };
+  std::vector<Stage> stages;
   // One controller (acs_sim/dds_port.hpp).
   std::uint32_t torque_writers_seen = 0;
   std::uint32_t controller_switches = 0;

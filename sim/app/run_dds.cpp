@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "runner.hpp"
@@ -55,6 +56,22 @@ void fill_dds_info(const DdsPortStats& st, double wall_s, DdsInfo& d) {
     d.round_trip_p50_s = q(0.50);
     d.round_trip_p99_s = q(0.99);
     d.round_trip_max_s = rt.back();
+  }
+  const std::pair<const char*, const std::vector<double>*> stages[] = {
+      {"sample_write", &st.stage_sample_write_s},
+      {"controller", &st.stage_controller_s},
+      {"torque_delivery", &st.stage_torque_delivery_s},
+      {"plant", &st.stage_plant_s}};
+  for (const auto& [name, values] : stages) {
+    if (values->empty()) {
+      continue;
+    }
+    std::vector<double> v = *values;
+    std::sort(v.begin(), v.end());
+    auto at = [&v](double p) {
+      return v[static_cast<std::size_t>(std::floor(p * static_cast<double>(v.size() - 1)))];
+    };
+    d.stages.push_back({name, at(0.50), at(0.99)});
   }
   d.cycles_per_s = wall_s > 0.0 ? static_cast<double>(st.replies) / wall_s : 0.0;
   d.torque_writers_seen = st.torque_writers_seen;
@@ -108,6 +125,7 @@ int run_over_dds(const Options& o, const ScenarioSpec& spec) {
   pc.lockstep = o.controller == "dds-lockstep";
   pc.domain_id = o.domain >= 0 ? static_cast<std::uint32_t>(o.domain) : spec.task.dds.domain_id;
   pc.qos = spec.task.dds;
+  pc.qos.shared_memory = pc.qos.shared_memory || o.shared_memory;
   pc.reply_timeout_s = o.reply_timeout_s;
   pc.connect_timeout_s = o.connect_timeout_s;
   pc.no_answer_timeout_s = o.no_answer_timeout_s;

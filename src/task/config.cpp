@@ -339,6 +339,11 @@ constexpr TaskRow kRows[] = {
      .doc = "automatic liveliness lease; at least three control periods",
      .dyn_min = [](const TaskConfig& c) { return 3.0 * period(c); },
      .dyn_min_text = "3 / executive.rate_hz"},
+    {.section = "dds", .key = "shared_memory", ACS_BOOL(dds.shared_memory),
+     .need = Need::kOptional,
+     .doc = "samples and torques eligible for Cyclone's shared-memory transport (iceoryx): no "
+            "deadline QoS on them (deadline_s unused); the Cyclone XML enables the transport, "
+            "iox-roudi must run; both sides must agree"},
 };
 constexpr std::size_t kRowCount = sizeof kRows / sizeof kRows[0];
 

@@ -54,7 +54,9 @@ bool OutputThread::submit(const acs_msg_TorqueCommand& cmd) noexcept {
   pthread_mutex_lock(&mutex_);
   const bool queued = torque_count_ < kTorqueQueue;
   if (queued) {
-    torques_[(torque_head_ + torque_count_) % kTorqueQueue] = cmd;
+    const std::uint32_t slot = (torque_head_ + torque_count_) % kTorqueQueue;
+    torques_[slot] = cmd;
+    queued_ns_[slot] = stages_ != nullptr ? dds_time() : 0;
     ++torque_count_;
     pthread_cond_signal(&cond_);
   }
@@ -112,6 +114,7 @@ void* OutputThread::thread_main(void* self) noexcept {
 
 void OutputThread::run() noexcept {
   acs_msg_TorqueCommand torques[kTorqueQueue];
+  std::int64_t queued_ns[kTorqueQueue];
   DdsIo::Refs batch{};
   pthread_mutex_lock(&mutex_);
   while (true) {
@@ -122,6 +125,7 @@ void OutputThread::run() noexcept {
     const std::uint32_t nt = torque_count_;
     for (std::uint32_t i = 0; i < nt; ++i) {
       torques[i] = torques_[(torque_head_ + i) % kTorqueQueue];
+      queued_ns[i] = queued_ns_[(torque_head_ + i) % kTorqueQueue];
     }
     torque_head_ = (torque_head_ + nt) % kTorqueQueue;
     torque_count_ = 0;
@@ -130,7 +134,13 @@ void OutputThread::run() noexcept {
     pthread_mutex_unlock(&mutex_);
     // The torques first (the peer is waiting for them), in order.
     for (std::uint32_t i = 0; i < nt; ++i) {
-      if (io_->write_torque(torques[i])) {
+      const std::int64_t t_write = stages_ != nullptr ? dds_time() : 0;
+      const bool ok = io_->write_torque(torques[i]);
+      if (stages_ != nullptr) {
+        stages_->handoff.add(t_write - queued_ns[i]);
+        stages_->torque_write.add(dds_time() - t_write);
+      }
+      if (ok) {
         written_.fetch_add(1, std::memory_order_relaxed);
       } else {
         failed_.fetch_add(1, std::memory_order_relaxed);
@@ -177,6 +187,10 @@ int DdsBus::take_samples(ReceivedSample* out, std::uint32_t max) noexcept {
     out[i].writer = info_[i].writer;
     out[i].source_time_ns = info_[i].source_time_ns;
     out[i].reception_time_ns = info_[i].reception_time_ns;
+    if (timing_) {
+      stages_.sample_delivery.add(info_[i].reception_time_ns - info_[i].source_time_ns);
+      last_reception_ns_ = info_[i].reception_time_ns;
+    }
   }
   return n;
 }
@@ -198,6 +212,10 @@ int DdsBus::take_commands(ReceivedCommand* out, std::uint32_t max) noexcept {
 }
 
 bool DdsBus::write_torque(const TorqueCommandMsg& cmd) noexcept {
+  if (timing_ && last_reception_ns_ != 0) {
+    stages_.control.add(dds_time() - last_reception_ns_);
+    last_reception_ns_ = 0;  // one control stage per sample taken (a SAFE torque has none)
+  }
   return output_.submit(to_idl(cmd));
 }
 

@@ -51,6 +51,12 @@ void usage(std::FILE* f) {
                "                   governance in DIR, ModeCommands accepted only from the\n"
                "                   participant of DIR/operator/cert.pem, SensorSamples only\n"
                "                   from DIR/actuator/cert.pem (docs/security.md)\n"
+               "  --shared-memory  as [dds] shared_memory = true: samples and torques eligible\n"
+               "                   for Cyclone's shared-memory transport (with\n"
+               "                   config/cyclonedds-shm.xml and iox-roudi: sim/with-roudi.sh)\n"
+               "  --stage-timing   (benchmarks) time the task's stages of each round trip\n"
+               "                   (sample delivery, control, output hand-off, torque\n"
+               "                   write; wall clock) and log their quantiles at the stop\n"
                "  --alloc-probe-warmup N  (tests) count heap allocations on the control\n"
                "                   thread after N cycles; needs a probe build\n"
                "  --version        print the version and exit\n"
@@ -88,6 +94,8 @@ int main(int argc, char** argv) {
   const char* security_dir = nullptr;
   bool lockstep = false;
   bool check_only = false;
+  bool stage_timing = false;
+  bool shared_memory = false;
   bool have_domain = false;
   std::uint64_t domain = 0;
   std::uint64_t probe_warmup = 0;
@@ -113,6 +121,10 @@ int main(int argc, char** argv) {
       security_dir = argv[++i];
     } else if (std::strcmp(a, "--lockstep") == 0) {
       lockstep = true;
+    } else if (std::strcmp(a, "--stage-timing") == 0) {
+      stage_timing = true;
+    } else if (std::strcmp(a, "--shared-memory") == 0) {
+      shared_memory = true;
     } else if (std::strcmp(a, "--check-config") == 0) {
       check_only = true;
     } else if (std::strcmp(a, "--print-config-reference") == 0) {
@@ -141,6 +153,9 @@ int main(int argc, char** argv) {
   if (!acs::task::load_task_config(config_path, cfg, err)) {
     log_line(Severity::kError, "%s", err.message);
     return 2;
+  }
+  if (shared_memory) {
+    cfg.dds.shared_memory = true;
   }
   if (have_domain) {
     cfg.dds.domain_id = static_cast<std::uint32_t>(domain);
@@ -213,6 +228,9 @@ int main(int argc, char** argv) {
   static acs::task::DdsBus bus;
   static acs::task::MonotonicClock clock;
   static acs::task::Executive exec;
+  if (stage_timing) {
+    bus.enable_stage_timing();
+  }
   if (!bus.start(io)) {
     log_line(Severity::kError, "the telemetry thread could not be started");
     return 1;
@@ -283,6 +301,25 @@ int main(int argc, char** argv) {
                 rc);
   exec.publish_health();
   bus.stop();  // the telemetry thread writes the last snapshot and events, then ends
+  if (const acs::task::StageTimes* st = bus.stage_times()) {
+    // Quantiles at 1 µs resolution below 2 ms (LatenessHistogram).
+    auto q = [](const acs::task::LatenessHistogram& hg, double p) {
+      return static_cast<long long>(hg.quantile_ns(p));
+    };
+    log_line(Severity::kInfo,
+             "round-trip stages (ns, p50/p99/max): sample_delivery %lld/%lld/%lld over %llu, "
+             "control %lld/%lld/%lld over %llu, handoff %lld/%lld/%lld over %llu, "
+             "torque_write %lld/%lld/%lld over %llu",
+             q(st->sample_delivery, 0.5), q(st->sample_delivery, 0.99),
+             static_cast<long long>(st->sample_delivery.max_ns()),
+             static_cast<unsigned long long>(st->sample_delivery.count()), q(st->control, 0.5),
+             q(st->control, 0.99), static_cast<long long>(st->control.max_ns()),
+             static_cast<unsigned long long>(st->control.count()), q(st->handoff, 0.5),
+             q(st->handoff, 0.99), static_cast<long long>(st->handoff.max_ns()),
+             static_cast<unsigned long long>(st->handoff.count()), q(st->torque_write, 0.5),
+             q(st->torque_write, 0.99), static_cast<long long>(st->torque_write.max_ns()),
+             static_cast<unsigned long long>(st->torque_write.count()));
+  }
   const acs::task::TaskHealth& h = exec.health();
   // One line with every counter of the list (acs/task/health.hpp), name=value.
   char line[acs::task::kMaxLogLine];

@@ -3,11 +3,15 @@
 # The one benchmark command (issue 6; docs/performance.md): builds in Release and measures,
 # in one run, the flight core, the simulator, the loopback, real time and memory, beside the
 # traditional peers (the Lyapunov law on Euler's equations, the IPOPT terminal reorientation).
-#   tests/bench/run.sh     BUILD_DIR (default build-bench/), RT_SECONDS (30), RT_PRIORITY (0)
-# About 2 min of measurements after the build (measured: 135 s, and 485 s for a fresh build on
-# the shared 2-core machine; 10 min 23 s in all).
+#   tests/bench/run.sh     BUILD_DIR (default build-bench/), RT_SECONDS (30 per real-time case),
+#                          RT_PRIORITY (80: the flight configuration's SCHED_FIFO priority),
+#                          RT_LOAD_MAX, RT_SETTLE_S (the quiet-machine check, below),
+#                          LOOPBACK_TRANSPORTS ("udp shm")
+# Four real-time cases of RT_SECONDS each, two loopback transports, and waits for the load to
+# settle before the timed parts: see docs/performance.md for the measured duration.
 # Writes $BUILD_DIR/bench/results.json and prints one table. Not part of ctest (a benchmark).
-# DDS only on 127.0.0.1 (config/cyclonedds-loopback.xml), domains 150..199.
+# DDS only on 127.0.0.1 (config/cyclonedds-loopback.xml; shared memory through a private
+# iox-roudi, sim/with-roudi.sh), domains 150..199.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${BUILD_DIR:-$root/build-bench}
@@ -39,6 +43,18 @@ bin=$build
 t_built=$SECONDS
 
 # --- core: ns/step (Google Benchmark), instructions and FLOPs/step (callgrind) ---
+# The timed figures want a quiet machine: wait up to RT_SETTLE_S (90) for the 1-minute load
+# average to fall to RT_LOAD_MAX (default 0.5 per core), then record it and the CPU use of 5 s
+# (tests/bench/machine_state.py); a case that starts busier is marked "not comparable".
+load_max=${RT_LOAD_MAX:-$(python3 -c "import os; print(0.5 * os.cpu_count())")}
+machine_state() {  # json-out
+  local end=$((SECONDS + ${RT_SETTLE_S:-90}))
+  while [ $SECONDS -lt $end ] && ! python3 -c "import os, sys; sys.exit(os.getloadavg()[0] > $load_max)"; do
+    sleep 2
+  done
+  python3 "$root/tests/bench/machine_state.py" "$load_max" >"$1"
+}
+machine_state "$raw/core.before.json"
 log "core: Google Benchmark (5 repetitions)"
 "$bin/tests/bench/bench_core" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$raw/bench_core.json" --benchmark_out_format=json >"$raw/bench_core.txt" 2>&1
@@ -89,28 +105,39 @@ for s in example1 example1-lyapunov realistic realistic-lyapunov; do
 done
 
 # --- loopback: lockstep cycles/s and round trip beside raw Cyclone DDS ---
-base=$(( 150 + $$ % 20 ))   # domains base .. base+5, all within 150..199
+base=$(( 150 + $$ % 20 ))   # domains base .. base+9, all within 150..199
 log "loopback: acs_task and raw DDS in lockstep (Example 1, 15 001 cycles each)"
 DOMAIN_BASE=$base "$root/tests/bench/loopback_bench.sh" "$bin" 1500 "$raw/loopback.json" \
   >"$raw/loopback.txt"
 
-# --- real time: wake-up lateness at 100 Hz, unloaded and with the other core busy ---
-# RT_PRIORITY (default 0, the shipped configuration: normal scheduling) sets
-# [executive] realtime_priority, e.g. RT_PRIORITY=80 for SCHED_FIFO where permitted.
-sed -e 's/^rate_hz = 10.0 .*/rate_hz = 100.0/' \
-  -e "s/^realtime_priority = 0 .*/realtime_priority = ${RT_PRIORITY:-0}/" config/acs.toml \
-  >"$raw/acs-100hz.toml"
-grep -q '^rate_hz = 100.0' "$raw/acs-100hz.toml"
-grep -q "^realtime_priority = ${RT_PRIORITY:-0}\$" "$raw/acs-100hz.toml"
-sed -e "s|^controller_config = .*|controller_config = \"$raw/acs-100hz.toml\"|" \
-  -e 's/^name = .*/name = "example1-100hz"/' config/scenarios/example1.toml >"$raw/example1-100hz.toml"
+# --- real time: wake-up lateness at 100 Hz, normal scheduling and the flight configuration,
+# each unloaded and with the other core busy ---
+# normal: realtime_priority = 0, mlockall = false (SCHED_OTHER, memory not locked).
+# flight: realtime_priority = RT_PRIORITY (default 80, SCHED_FIFO) and mlockall = true, as a
+# board runs it (operations.md); in effect only where permitted (root, or RLIMIT_RTPRIO and
+# RLIMIT_MEMLOCK): the task's scheduling policy and locked memory are read back and recorded.
+# Before each case machine_state (above) waits for the load to settle and records it.
+rt_priority=${RT_PRIORITY:-80}
+for cfgname in normal flight; do
+  if [ "$cfgname" = normal ]; then prio=0 lock=false; else prio=$rt_priority lock=true; fi
+  sed -e 's/^rate_hz = 10.0 .*/rate_hz = 100.0/' \
+    -e "s/^realtime_priority = 0 .*/realtime_priority = $prio/" \
+    -e "s/^mlockall = true .*/mlockall = $lock/" config/acs.toml >"$raw/acs-100hz-$cfgname.toml"
+  grep -q '^rate_hz = 100.0' "$raw/acs-100hz-$cfgname.toml"
+  grep -q "^realtime_priority = $prio\$" "$raw/acs-100hz-$cfgname.toml"
+  grep -q "^mlockall = $lock\$" "$raw/acs-100hz-$cfgname.toml"
+  sed -e "s|^controller_config = .*|controller_config = \"$raw/acs-100hz-$cfgname.toml\"|" \
+    -e "s/^name = .*/name = \"example1-100hz-$cfgname\"/" config/scenarios/example1.toml \
+    >"$raw/example1-100hz-$cfgname.toml"
+done
 pin_task=() pin_other=()
 if command -v taskset >/dev/null && [ "$(nproc)" -ge 2 ]; then
   pin_task=(taskset -c 0) pin_other=(taskset -c 1)
 fi
-realtime() {  # label domain load(0|1)
-  local label=$1 domain=$2 load=$3 loadpid=""
-  "${pin_task[@]}" "$bin/src/task/acs_task" --config "$raw/acs-100hz.toml" --domain "$domain" \
+realtime() {  # label config(normal|flight) domain load(0|1)
+  local label=$1 cfgname=$2 domain=$3 load=$4 loadpid=""
+  machine_state "$raw/rt.$label.before.json"
+  "${pin_task[@]}" "$bin/src/task/acs_task" --config "$raw/acs-100hz-$cfgname.toml" --domain "$domain" \
     >"$raw/rt.$label.task.log" 2>&1 &
   local tpid=$!
   pids+=("$tpid")
@@ -120,17 +147,26 @@ realtime() {  # label domain load(0|1)
     pids+=("$loadpid")
   fi
   sleep 2
-  grep VmRSS "/proc/$tpid/status" | awk '{print $2}' >"$raw/rt.$label.rss_kib"
-  "${pin_other[@]}" "$bin/sim/app/acs_sim" --scenario "$raw/example1-100hz.toml" \
+  # The task's own state: resident set, locked memory, scheduling policy of its control
+  # thread (the main thread runs the loop).
+  awk '/^VmRSS/ {print $2}' "/proc/$tpid/status" >"$raw/rt.$label.rss_kib"
+  awk '/^VmLck/ {print $2}' "/proc/$tpid/status" >"$raw/rt.$label.vmlck_kib"
+  awk '{print $41, $18}' "/proc/$tpid/stat" >"$raw/rt.$label.sched"  # policy, priority
+  "${pin_other[@]}" "$bin/sim/app/acs_sim" --scenario "$raw/example1-100hz-$cfgname.toml" \
     --controller dds-realtime --domain "$domain" --duration "$rt_seconds" \
     --out "$raw/rt.$label" --quiet --no-plots || true
   kill -TERM "$tpid"; wait "$tpid" || true
   if [ -n "$loadpid" ]; then kill -TERM "$loadpid" 2>/dev/null || true; wait "$loadpid" 2>/dev/null || true; fi
 }
-log "real time: acs_task at 100 Hz for ${rt_seconds} s against acs_sim (unloaded)"
-realtime unloaded $((base + 2)) 0
-log "real time: the same with a busy loop on the other core"
-realtime loaded $((base + 3)) 1
+rt_case=0
+for cfgname in normal flight; do
+  for load in 0 1; do
+    label=$cfgname.$([ "$load" = 1 ] && echo loaded || echo unloaded)
+    log "real time: acs_task at 100 Hz for ${rt_seconds} s against acs_sim ($label)"
+    realtime "$label" "$cfgname" $((base + 6 + rt_case)) "$load"
+    rt_case=$((rt_case + 1))
+  done
+done
 
 # --- memory: heap after init (the task's mallinfo2) and allocations after warm-up (probe) ---
 log "memory: allocation probe on the control thread (lockstep, 300 warm-up cycles)"
@@ -175,6 +211,7 @@ for key, bm, mode, calls in [("step_stabilize", "BM_StepStabilizeGroundStation",
     core[key] = {"ns": ns, "instructions": cg(mode, calls), "flops": f["flops_per_call"],
                  "fp_instructions": f["fp_instr_per_call"], "libm_flops": f["libm_flops_per_call"]}
 res["core"] = core
+res["machine_before_core"] = J("core.before.json")
 # count_executive_cycles runs 10 000 + 10 cycles; within a cycle the executive takes from and
 # writes to the in-memory bus, so its figure includes the bus's takes and writes.
 ex_cycles = 10010
@@ -208,22 +245,31 @@ def law(s):
 res["laws"] = {s: law(s) for s in ("example1", "example1-lyapunov", "realistic", "realistic-lyapunov")}
 res["loopback"] = J("loopback.json")
 rt = {}
-for label in ("unloaded", "loaded"):
+for label in ("normal.unloaded", "normal.loaded", "flight.unloaded", "flight.loaded"):
     text = open(os.path.join(raw, f"rt.{label}.task.log")).read()
     m = re.search(r"wake-up lateness over (\d+) ticks: p50 (\d+) ns, p99 (\d+) ns, max (\d+) ns", text)
     h = re.search(r"heap in use \(mallinfo2, all threads\): after init (\d+) bytes, at exit (\d+) bytes", text)
     s = J(f"rt.{label}/summary.json").get("dds", {})
+    rd = lambda suffix: open(os.path.join(raw, f"rt.{label}.{suffix}")).read().split()
+    policy, prio = (rd("sched") + ["?", "?"])[:2]
+    vmlck = int((rd("vmlck_kib") or ["0"])[0])
+    flight = label.startswith("flight")
+    in_effect = (policy == "1" and vmlck > 0) if flight else policy == "0"  # 1 = SCHED_FIFO
+    before = J(f"rt.{label}.before.json")
     rt[label] = {"ticks": int(m.group(1)), "p50_us": int(m.group(2)) / 1e3, "p99_us": int(m.group(3)) / 1e3,
                  "max_us": int(m.group(4)) / 1e3,
                  "cycle_slips": (s.get("task") or {}).get("cycle_slips"),
-                 "rss_kib_after_start": int(open(os.path.join(raw, f"rt.{label}.rss_kib")).read().strip() or 0),
+                 "sched_policy": {"0": "SCHED_OTHER", "1": "SCHED_FIFO", "2": "SCHED_RR"}.get(policy, policy),
+                 "kernel_priority": prio, "vmlck_kib": vmlck, "configuration_in_effect": in_effect,
+                 "machine_before": before, "comparable": before["comparable"] and in_effect,
+                 "rss_kib_after_start": int((rd("rss_kib") or ["0"])[0]),
                  "heap_after_init_bytes": int(h.group(1)) if h else None,
                  "heap_at_exit_bytes": int(h.group(2)) if h else None}
 res["realtime_100hz"] = rt
 pl = open(os.path.join(raw, "probe.log")).read()
 m = re.search(r"alloc_probe: allocations=(\d+) project=(\d+) cyclone=(\d+)", pl)
-res["memory"] = {"rss_kib_after_start": rt["unloaded"]["rss_kib_after_start"],
-                 "heap_after_init_bytes": rt["unloaded"]["heap_after_init_bytes"],
+res["memory"] = {"rss_kib_after_start": rt["normal.unloaded"]["rss_kib_after_start"],
+                 "heap_after_init_bytes": rt["normal.unloaded"]["heap_after_init_bytes"],
                  "control_thread_allocations_after_warmup": int(m.group(1)) if m else None,
                  "of_which_project": int(m.group(2)) if m else None,
                  "of_which_cyclone": int(m.group(3)) if m else None}
@@ -253,42 +299,64 @@ ex = res["executive"]
 print(f"executive (lockstep cycle on the in-memory bus): {ex['cycle_instructions']:.0f} instructions per cycle: "
       f"controller {ex['controller_instructions']:.0f}, executive {ex['executive_instructions']:.0f}, "
       f"in-memory bus takes and writes {ex['in_memory_bus_instructions']:.0f}")
-print(f"loopback lockstep: {lb['acs_task_cycles_per_s']:.0f} cycles/s; round trip p50/p99 acs_task {lb['acs_task_p50_us']:.1f}/{lb['acs_task_p99_us']:.1f} us, "
+print(f"loopback lockstep over UDP: {lb['acs_task_cycles_per_s']:.0f} cycles/s; round trip p50/p99 acs_task {lb['acs_task_p50_us']:.1f}/{lb['acs_task_p99_us']:.1f} us, "
       f"raw DDS {lb['raw_dds_p50_us']:.1f}/{lb['raw_dds_p99_us']:.1f} us, ratio p50 {lb['ratio_p50']:.2f}")
+for lbl in ("raw_udp", "task_udp", "raw_shm", "task_shm"):
+    if lbl in lb:
+        v = lb[lbl]
+        st = ", ".join(f"{k} {x['p50']:.1f}" for k, x in v["stages_us"].items())
+        print(f"  {lbl:8s} p50 {v['p50_us']:.1f} us, p99 {v['p99_us']:.1f} us, {v['cycles_per_s']:.0f} cycles/s; stages p50 (us): {st}")
 for label, v in rt.items():
-    print(f"real time 100 Hz {label:8s}: wake-up lateness p50 {v['p50_us']:.0f} us, p99 {v['p99_us']:.0f} us, max {v['max_us']:.0f} us "
-          f"({v['ticks']} ticks, slips {v['cycle_slips']})")
+    b = v["machine_before"]
+    note = "" if v["comparable"] else (" NOT COMPARABLE: " + ("the configuration was not in effect"
+            if not v["configuration_in_effect"] else f"busy machine before the case"))
+    print(f"real time 100 Hz {label:16s}: wake-up lateness p50 {v['p50_us']:.0f} us, p99 {v['p99_us']:.0f} us, max {v['max_us']:.0f} us "
+          f"({v['ticks']} ticks, slips {v['cycle_slips']}; {v['sched_policy']}, VmLck {v['vmlck_kib']} KiB; "
+          f"load avg before {b['load_avg_1min']:.2f}, busy {100 * b['busy_fraction_5s']:.0f} %){note}")
 mm = res["memory"]
 print(f"memory: RSS after start {mm['rss_kib_after_start']} KiB, heap in use after init {mm['heap_after_init_bytes']} B, "
       f"control-thread allocations after warm-up {mm['control_thread_allocations_after_warmup']} "
       f"(project {mm['of_which_project']}, Cyclone {mm['of_which_cyclone']})")
+core_quiet = res["machine_before_core"]["comparable"]
+fl_u, fl_l = rt["flight.unloaded"], rt["flight.loaded"]
+best_cps = max(lb[k]["cycles_per_s"] for k in ("task_udp", "task_shm") if k in lb)
+# (aim, met, measured, comparable): a figure taken on a busy machine, or with the flight
+# configuration not in effect, is reported as not comparable instead of met or missed.
 aims = [
     ("Controller::step STABILIZE (paper's law, ground station) <= 1500 instructions",
-     c["step_stabilize"]["instructions"] <= 1500, f"{c['step_stabilize']['instructions']:.0f}"),
+     c["step_stabilize"]["instructions"] <= 1500, f"{c['step_stabilize']['instructions']:.0f}", True),
     ("Controller::step STABILIZE (paper's law, ground station) <= 150 ns (quiet machine)",
-     c["step_stabilize"]["ns"] <= 150, f"{c['step_stabilize']['ns']:.0f} ns"),
+     c["step_stabilize"]["ns"] <= 150, f"{c['step_stabilize']['ns']:.0f} ns", core_quiet),
     ("paper's law at or below the Lyapunov law in instructions/step",
      c["step_stabilize"]["instructions"] <= c["step_stabilize_lyapunov"]["instructions"],
-     f"{c['step_stabilize']['instructions']:.0f} vs {c['step_stabilize_lyapunov']['instructions']:.0f}"),
+     f"{c['step_stabilize']['instructions']:.0f} vs {c['step_stabilize_lyapunov']['instructions']:.0f}", True),
     ("analytic planner >= 10 000x faster than IPOPT (warm start)", r["speedup_warm"] >= 1e4,
-     f"{r['speedup_warm']:.0f}x"),
-    ("lockstep round trip p50 within 1.2x raw DDS", lb["ratio_p50"] <= 1.2, f"{lb['ratio_p50']:.2f}x"),
-    ("p99 wake-up lateness under 500 us unloaded", rt["unloaded"]["p99_us"] < 500.0,
-     f"{rt['unloaded']['p99_us']:.0f} us"),
+     f"{r['speedup_warm']:.0f}x", core_quiet),
+    ("lockstep loopback >= 15 000 cycles/s (the faster transport)", best_cps >= 15000,
+     f"{best_cps:.0f} (UDP {lb['acs_task_cycles_per_s']:.0f}" +
+     (f", shared memory {lb['task_shm']['cycles_per_s']:.0f})" if "task_shm" in lb else ")"), True),
+    ("lockstep round trip p50 within 1.1x raw DDS (UDP)", lb["ratio_p50"] <= 1.1, f"{lb['ratio_p50']:.2f}x", True),
+    ("p99 wake-up lateness <= 200 us unloaded, flight configuration", fl_u["p99_us"] <= 200.0,
+     f"{fl_u['p99_us']:.0f} us (normal scheduling {rt['normal.unloaded']['p99_us']:.0f} us)", fl_u["comparable"]),
+    ("p99 wake-up lateness <= 1 ms, other core loaded, flight configuration", fl_l["p99_us"] <= 1000.0,
+     f"{fl_l['p99_us']:.0f} us (normal scheduling {rt['normal.loaded']['p99_us']:.0f} us)", fl_l["comparable"]),
     ("executive under 500 instructions per cycle beside the controller",
      ex["executive_instructions"] < 500,
-     f"{ex['executive_instructions']:.0f} (with the in-memory bus's takes and writes {ex['executive_and_bus_instructions']:.0f})"),
+     f"{ex['executive_instructions']:.0f} (with the in-memory bus's takes and writes {ex['executive_and_bus_instructions']:.0f})", True),
     # 0.039 s: Example 1 in-process before the executive ran in it (38 404 simulated s per wall s,
     # the quiet-machine run of 2026-12-14); the aim is at most 1.5x that.
     ("Example 1 in-process within 1.5x of 0.039 s wall", res["simulator"]["example1_in_process_wall_s_median"] <= 1.5 * 0.039,
-     f"{res['simulator']['example1_in_process_wall_s_median']:.3f} s"),
-    ("zero allocations from the project's code after warm-up", mm["of_which_project"] == 0,
-     f"{mm['of_which_project']}"),
+     f"{res['simulator']['example1_in_process_wall_s_median']:.3f} s", True),
+    ("zero allocations on the control thread after warm-up, Cyclone included",
+     mm["control_thread_allocations_after_warmup"] == 0,
+     f"{mm['control_thread_allocations_after_warmup']} (project {mm['of_which_project']}, Cyclone {mm['of_which_cyclone']})", True),
 ]
-res["aims"] = [{"aim": a, "met": bool(m), "measured": v} for a, m, v in aims]
+res["aims"] = [{"aim": a, "met": bool(m) if comp else None, "measured": v, "comparable": bool(comp)}
+               for a, m, v, comp in aims]
 json.dump(res, open(dst, "w"), indent=1)
-for a, m, v in aims:
-    print(f"aim {'met   ' if m else 'MISSED'} {a}: {v}")
+for a, m, v, comp in aims:
+    verdict = ("met   " if m else "MISSED") if comp else "not comparable (busy machine or configuration not in effect):"
+    print(f"aim {verdict} {a}: {v}")
 print(f"machine: {res['machine']['cpu']}, {res['machine']['cores']} cores; build {build_s} s, measurements {run_s} s; "
       f"written {dst}")
 PY

@@ -194,3 +194,12 @@ foreach(_prog IN ITEMS acs_task acs_ctl acs_sim)
       PASS_REGULAR_EXPRESSION "^${_prog} ${PROJECT_VERSION}( \\(git [^)]+\\))?\n$")
   endif()
 endforeach()
+
+# sim/loopback.sh --shm (issue 16 item 3): Example 1 over Cyclone's shared-memory transport
+# with a private iox-roudi in namespaces of its own (sim/with-roudi.sh; root or user
+# namespaces) is the UDP flight byte for byte, and iceoryx carried the samples and torques.
+# Domains 78 and 79 (and a random discovery tag each).
+add_test(NAME LoopbackShm.Example1OverSharedMemoryIsTheUdpFlight
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/shm_loopback.sh ${PROJECT_BINARY_DIR} 78)
+set_tests_properties(LoopbackShm.Example1OverSharedMemoryIsTheUdpFlight PROPERTIES
+  LABELS integration TIMEOUT 300)

@@ -30,8 +30,19 @@
 #include "acs/task/bus.hpp"
 #include "acs/task/dds_io.hpp"
 #include "acs/task/health_publisher.hpp"
+#include "acs/task/lateness_histogram.hpp"
 
 namespace acs::task {
+
+// Where the task's part of a round trip goes (acs_task --stage-timing; off by default, then no
+// clock is read for it). Wall clock (dds_time(), the clock of Cyclone's source timestamps), so
+// that the first stage spans the two processes on one host. Fixed histograms, no heap.
+struct StageTimes {
+  LatenessHistogram sample_delivery;  // sample's source timestamp (in the writer's dds_write) → taken here
+  LatenessHistogram control;          // sample taken → its torque queued (validation, step)
+  LatenessHistogram handoff;          // torque queued → the output thread calls dds_write
+  LatenessHistogram torque_write;     // dds_write of the torque, on the output thread
+};
 
 // The thread that writes torques and releases taken serdatas for the control thread.
 class OutputThread {
@@ -59,6 +70,10 @@ class OutputThread {
   // Control thread. Wakes the thread to resolve a pending writer-pin verdict.
   void kick() noexcept;
 
+  // Init time, before the first torque: time hand-off and write into `stages` (which must
+  // outlive the thread); read it only after stop().
+  void time_stages(StageTimes* stages) noexcept { stages_ = stages; }
+
   std::uint64_t written() const noexcept { return written_.load(); }
   std::uint64_t failed() const noexcept { return failed_.load(); }
   std::uint64_t fallback_releases() const noexcept { return fallback_releases_.load(); }
@@ -76,6 +91,8 @@ class OutputThread {
   pthread_cond_t cond_ = PTHREAD_COND_INITIALIZER;
   // Under mutex_.
   acs_msg_TorqueCommand torques_[kTorqueQueue] = {};
+  std::int64_t queued_ns_[kTorqueQueue] = {};  // wall clock at submit (stage timing only)
+  StageTimes* stages_ = nullptr;
   std::uint32_t torque_head_ = 0;
   std::uint32_t torque_count_ = 0;
   ddsi_serdata* releases_[kReleaseQueue] = {};
@@ -115,8 +132,17 @@ class DdsBus final : public Bus {
   std::uint32_t torque_readers_matched() noexcept override;
 
   const OutputThread& output() const noexcept { return output_; }
+  // Init time: time the task's stages of the round trip (StageTimes); read after stop().
+  void enable_stage_timing() noexcept {
+    timing_ = true;
+    output_.time_stages(&stages_);
+  }
+  const StageTimes* stage_times() const noexcept { return timing_ ? &stages_ : nullptr; }
 
  private:
+  StageTimes stages_{};
+  bool timing_ = false;
+  std::int64_t last_reception_ns_ = 0;  // stage timing: the newest sample taken
   DdsIo* io_ = nullptr;
   OutputThread output_{};
   HealthPublisher health_pub_{};

@@ -292,6 +292,7 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
   torque_writers_.clear();
   unanswered_ns_ = 0;
   last_answer_ns_ = 0;
+  last_answer_wall_ns_ = 0;
   // This side's matches do not show the task's: its torque writer may not know this reader
   // yet, and the answer to the first sample would then go nowhere (a 2 s reply timeout and
   // a link loss at step 0, seen on a loaded machine). The task reports its writer's matches
@@ -393,6 +394,7 @@ void DdsPort::take_controller_torques(int& n) {
   const std::int64_t now = mono_ns();
   for (int i = 0; i < got; ++i) {
     if (accept_torque_writer(torque_info_[i].writer, torques_[i].sample_sequence, now)) {
+      torque_info_[n] = torque_info_[i];
       torques_[n++] = torques_[i];
     }
   }
@@ -459,8 +461,14 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     }
     return;
   }
+  const std::int64_t w0 = dds_time();
+  if (last_answer_wall_ns_ != 0) {
+    stats_.stage_plant_s.push_back(static_cast<double>(w0 - last_answer_wall_ns_) * 1e-9);
+  }
   const std::int64_t t_sent = mono_ns();
   note_sent(sample.sequence, io_.write_sample(msg));
+  stats_.stage_sample_write_s.push_back(static_cast<double>(dds_time() - w0) * 1e-9);
+  last_answer_wall_ns_ = 0;
   const std::int64_t deadline = t_sent + static_cast<std::int64_t>(cfg_.reply_timeout_s * 1e9);
   while (true) {
     int n = 0;
@@ -468,6 +476,11 @@ void DdsPort::exchange(const SensorSample& sample, TorqueReply& reply) {
     for (int i = 0; i < n; ++i) {
       if (torques_[i].sample_sequence == sample.sequence) {
         from_msg(torques_[i], reply);
+        const acs::task::DdsIo::TakeInfo& ti = torque_info_[i];
+        stats_.stage_controller_s.push_back(static_cast<double>(ti.source_time_ns - w0) * 1e-9);
+        stats_.stage_torque_delivery_s.push_back(
+            static_cast<double>(ti.reception_time_ns - ti.source_time_ns) * 1e-9);
+        last_answer_wall_ns_ = ti.reception_time_ns;
       } else {
         ++stats_.unmatched_replies;
       }

@@ -86,6 +86,12 @@ struct DdsPortStats {
   std::uint64_t commands_unacknowledged = 0;
   std::vector<CommandRecord> commands;
   std::vector<double> round_trip_s;     // lockstep: sample written → its answer taken
+  // Lockstep, where each round trip goes (wall clock, the clock of Cyclone's source
+  // timestamps, so the spans cross the two processes on one host), s:
+  std::vector<double> stage_sample_write_s;     // dds_write of the sample here
+  std::vector<double> stage_controller_s;       // sample's write begun → the answer's write begun
+  std::vector<double> stage_torque_delivery_s;  // answer's source timestamp → taken here
+  std::vector<double> stage_plant_s;            // answer taken → the next sample's write begun
   acs_msg_ControllerHealth last_health{};
   bool have_health = false;
   // One controller: the accepted TorqueCommand writer and what came from others.
@@ -180,6 +186,7 @@ class DdsPort final : public ControllerPort {
   // No answer.
   std::int64_t unanswered_ns_ = 0;          // lockstep: waited without an answer since the last
   std::int64_t last_answer_ns_ = 0;         // realtime: monotonic time of the last torque
+  std::int64_t last_answer_wall_ns_ = 0;    // lockstep: wall clock at which the answer was taken
   acs_msg_TorqueCommand torques_[acs::task::DdsIo::kMaxTake] = {};
   acs::task::DdsIo::TakeInfo torque_info_[acs::task::DdsIo::kMaxTake] = {};
   acs_msg_ControllerHealth healths_[acs::task::DdsIo::kMaxTake] = {};
