@@ -27,20 +27,14 @@ if [ "${ACS_ROUDI_INNER:-}" != 1 ]; then
   if [ "$(id -u)" -ne 0 ]; then
     ns=(--user --map-root-user "${ns[@]}")
   fi
-  # The original /tmp stays reachable inside through a bind mount outside /tmp.
-  hold=$(mktemp -d "${XDG_RUNTIME_DIR:-$root/build}/acs-roudi-XXXXXX" 2>/dev/null ||
-         mktemp -d "$root/.acs-roudi-XXXXXX")
-  trap 'rmdir "$hold" 2>/dev/null || true' EXIT
   rc=0
-  ACS_ROUDI_INNER=1 ACS_ROUDI_HOLD=$hold ACS_ROUDI_CWD=$PWD \
-    unshare "${ns[@]}" bash "${BASH_SOURCE[0]}" "$@" || rc=$?
+  ACS_ROUDI_INNER=1 ACS_ROUDI_CWD=$PWD unshare "${ns[@]}" bash "${BASH_SOURCE[0]}" "$@" || rc=$?
   exit "$rc"
 fi
 
 # --- inside the namespaces ---
-hold=$ACS_ROUDI_HOLD
 mount --make-rprivate /
-mount --bind /tmp "$hold"
+exec 9</tmp  # the original /tmp, still reachable through /proc/self/fd/9 once covered
 mount -t tmpfs -o size=1g,mode=1777 acs-roudi-shm /dev/shm
 mount -t tmpfs -o mode=1777 acs-roudi-tmp /tmp
 keep() {  # a path under the original /tmp: its top directory made visible again in place
@@ -50,15 +44,16 @@ keep() {  # a path under the original /tmp: its top directory made visible again
     /tmp/?*)
       first=${p#/tmp/}
       first=${first%%/*}
-      if [ -e "$hold/$first" ] && ! mountpoint -q "/tmp/$first"; then
-        if [ -d "$hold/$first" ]; then mkdir -p "/tmp/$first"; else : >"/tmp/$first"; fi
-        mount --bind "$hold/$first" "/tmp/$first"
+      if [ -e "/proc/self/fd/9/$first" ] && ! mountpoint -q "/tmp/$first"; then
+        if [ -d "/proc/self/fd/9/$first" ]; then mkdir -p "/tmp/$first"; else : >"/tmp/$first"; fi
+        mount --no-canonicalize --bind "/proc/self/fd/9/$first" "/tmp/$first"
       fi ;;
   esac
 }
 keep "$root"
 keep "$ACS_ROUDI_CWD"
 for p in ${ACS_KEEP_PATHS:-}; do keep "$p"; done
+exec 9<&-
 cd "$ACS_ROUDI_CWD"
 
 log=$(mktemp /tmp/roudi.XXXXXX.log)

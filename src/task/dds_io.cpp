@@ -652,4 +652,16 @@ std::uint32_t DdsIo::input_matched() const noexcept {
   return st.current_count;
 }
 
+std::uint32_t DdsIo::input_incompatible(std::uint32_t& last_policy_id) const noexcept {
+  const dds_entity_t r = role_ == Role::kController ? sample_reader_
+                         : role_ == Role::kPlant    ? torque_reader_
+                                                    : health_reader_;
+  dds_requested_incompatible_qos_status_t st;
+  if (r <= 0 || dds_get_requested_incompatible_qos_status(r, &st) != DDS_RETCODE_OK) {
+    return 0;
+  }
+  last_policy_id = st.last_policy_id;
+  return st.total_count;
+}
+
 }  // namespace acs::task

@@ -130,15 +130,16 @@ void Executive::announce(EventCode code, std::int64_t a0, std::int64_t a1, std::
 void Executive::observe(EventCause context) noexcept {
   const ControllerCounters& c = controller_.counters();
   Reported& r = reported_;
-  const double t1_s = controller_.plan().valid() ? controller_.plan().t1_s() : 0.0;
+  // (called every cycle: what only an event needs is computed in its branch)
+  auto t1_s = [this]() { return controller_.plan().valid() ? controller_.plan().t1_s() : 0.0; };
   // Plans first: a refused plan explains the mode change that follows it.
   if (c.plans_built > r.plans_built) {
     emit(EventCode::kPlanBuilt, {static_cast<std::int64_t>(c.plans_built), 0, 0, 0},
-         {t1_s, out_.time_to_go_s});
+         {t1_s(), out_.time_to_go_s});
   }
   if (c.plans_repaired > r.plans_repaired) {
     emit(EventCode::kPlanRepaired, {static_cast<std::int64_t>(c.plans_repaired), 0, 0, 0},
-         {t1_s, 0.0});
+         {t1_s(), 0.0});
   }
   if (c.plans_refused > r.plans_refused) {
     emit(EventCode::kPlanRefused,

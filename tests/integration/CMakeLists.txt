@@ -107,16 +107,16 @@ else()
   add_dependencies(test_loopback acs_task acs_task_probe)
 endif()
 
+find_package(nlohmann_json 3.2 REQUIRED)
 acs_add_gtest(test_cli_loopback
   SOURCES test_cli_loopback.cpp ../support/process.cpp
-  LIBS acs::task_dds LABELS integration)
+  LIBS acs::task_dds nlohmann_json::nlohmann_json LABELS integration)
 target_compile_definitions(test_cli_loopback PRIVATE
   ACS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACS_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   ACS_TASK_EXE="$<TARGET_FILE:acs_task>" ACS_SIM_EXE="$<TARGET_FILE:acs_sim>")
 add_dependencies(test_cli_loopback acs_task acs_sim)
 
 # Fault injection across the loopback (acs_sim --fault-* against acs_task).
-find_package(nlohmann_json 3.2 REQUIRED)
 acs_add_gtest(test_fault_injection
   SOURCES test_fault_injection.cpp ../support/process.cpp
   LIBS nlohmann_json::nlohmann_json LABELS integration)

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -99,6 +101,88 @@ TEST(CliLoopback, LockstepTelemetryEqualsInProcess) {
   }
   EXPECT_LE(worst, 1e-9);
   std::printf("largest telemetry difference, DDS lockstep vs in-process: %.3e\n", worst);
+}
+
+// acs_task --stage-timing and the simulator's round_trip_stages (issue 16 item 3): every cycle
+// is timed once per stage, the quantiles are ordered, and the two sides' spans add up to the
+// round trip the simulator measures on its own clock (a wrong clock or a wrong timestamp
+// would be off by orders of magnitude). Domain 23.
+TEST(CliLoopback, StageTimingCoversEveryCycleAndAddsUpToTheRoundTrip) {
+  const fs::path d = fresh_dir("cli_stage_timing");
+  ChildProcess task;
+  ASSERT_TRUE(task.start({ACS_TASK_EXE, "--config", kSource + "/config/acs.toml", "--lockstep",
+                          "--stage-timing", "--domain", "23"},
+                         {"CYCLONEDDS_URI=" + kUriValue}, (d / "task.log").string()));
+  ASSERT_EQ(run_to_end({ACS_SIM_EXE, "--scenario", kSource + "/config/scenarios/example1.toml",
+                        "--out", (d / "dds").string(), "--no-plots", "--quiet", "--controller",
+                        "dds-lockstep", "--domain", "23", "--duration", "100"},
+                       d / "dds.log", 120.0),
+            0)
+      << acs::test::read_file((d / "dds.log").string());
+  ASSERT_TRUE(task.signal(SIGTERM));
+  int code = -1;
+  ASSERT_TRUE(task.wait(10.0, code));
+  EXPECT_EQ(code, 0);
+
+  const std::string log = acs::test::read_file((d / "task.log").string());
+  std::smatch published;
+  ASSERT_TRUE(std::regex_search(log, published, std::regex(R"( torques_published=(\d+))")));
+  const std::string torques = published[1];
+  for (const std::string stage : {"sample_delivery", "control", "handoff", "torque_write"}) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, std::regex(stage + R"( (\d+)/(\d+)/(\d+) over (\d+))")))
+        << stage << " missing in:\n" << log;
+    const long long p50 = std::stoll(m[1]);
+    const long long p99 = std::stoll(m[2]);
+    const long long max = std::stoll(m[3]);
+    // 1001 samples taken and answered; the hand-off and the write cover every torque
+    // published (the zero torque at the stop too).
+    const std::string want = stage == "handoff" || stage == "torque_write" ? torques : "1001";
+    EXPECT_EQ(m[4].str(), want) << stage;
+    EXPECT_GT(p50, 0) << stage;
+    EXPECT_LE(p50, p99) << stage;
+    EXPECT_LE(p99 - 1000, max) << stage;  // quantiles are upper bin edges, 1 us wide
+  }
+  const nlohmann::json s =
+      nlohmann::json::parse(acs::test::read_file((d / "dds" / "summary.json").string()))["dds"];
+  const nlohmann::json& st = s["round_trip_stages"];
+  for (const char* stage : {"sample_write", "controller", "torque_delivery", "plant"}) {
+    ASSERT_TRUE(st.contains(stage)) << st.dump();
+    EXPECT_GT(st[stage]["p50_s"].get<double>(), 0.0) << stage;
+    EXPECT_LE(st[stage]["p50_s"].get<double>(), st[stage]["p99_s"].get<double>()) << stage;
+  }
+  const double rt = s["round_trip_p50_s"].get<double>();
+  const double spans =
+      st["controller"]["p50_s"].get<double>() + st["torque_delivery"]["p50_s"].get<double>();
+  EXPECT_NEAR(spans, rt, 0.5 * rt) << "controller + torque delivery against the round trip";
+  std::printf("round trip p50 %.1f us; controller %.1f + torque delivery %.1f us\n", rt * 1e6,
+              st["controller"]["p50_s"].get<double>() * 1e6,
+              st["torque_delivery"]["p50_s"].get<double>() * 1e6);
+}
+
+// A task and a simulator whose [dds] settings differ (here: --shared-memory on the task only,
+// so its torques offer no deadline while the simulator requests one) never match: the
+// simulator says so and names the policy instead of "no acs_task answered". Domain 24.
+TEST(CliLoopback, MismatchedQosIsNamedBySimulator) {
+  const fs::path d = fresh_dir("cli_qos_mismatch");
+  ChildProcess task;
+  ASSERT_TRUE(task.start({ACS_TASK_EXE, "--config", kSource + "/config/acs.toml", "--lockstep",
+                          "--shared-memory", "--domain", "24"},
+                         {"CYCLONEDDS_URI=" + kUriValue}, (d / "task.log").string()));
+  EXPECT_EQ(run_to_end({ACS_SIM_EXE, "--scenario", kSource + "/config/scenarios/example1.toml",
+                        "--out", (d / "dds").string(), "--no-plots", "--quiet", "--controller",
+                        "dds-lockstep", "--domain", "24", "--duration", "10",
+                        "--connect-timeout", "3"},
+                       d / "dds.log", 60.0),
+            1);
+  const std::string out = acs::test::read_file((d / "dds.log").string());
+  EXPECT_NE(out.find("offers TorqueCommands with a QoS incompatible with this reader's (policy "
+                     "deadline)"),
+            std::string::npos)
+      << out;
+  ASSERT_TRUE(task.signal(SIGTERM));
+  int code = -1;
+  ASSERT_TRUE(task.wait(10.0, code));
 }
 
 // The simulator process killed mid-run: the task goes SAFE and says so in its health.

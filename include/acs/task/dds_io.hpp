@@ -144,6 +144,10 @@ class DdsIo {
   std::uint32_t output_matched() const noexcept;
   // Matched writers of our primary input.
   std::uint32_t input_matched() const noexcept;
+  // Writers of the primary input topic seen but not matched because their QoS is incompatible
+  // with our reader's (a [dds] setting that differs between the two sides: deadline_s,
+  // reliability, shared_memory), and the id of the last policy at fault (DDS_*_QOS_POLICY_ID).
+  std::uint32_t input_incompatible(std::uint32_t& last_policy_id) const noexcept;
   // Matched readers of our ControllerHealth writer.
   std::uint32_t health_matched() const noexcept;
 

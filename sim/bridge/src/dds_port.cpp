@@ -24,6 +24,16 @@ namespace acs::sim {
 
 namespace {
 
+std::string qos_policy_name(std::uint32_t id) {
+  switch (id) {
+    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
+    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability";
+    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
+    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    default: return "id " + std::to_string(id);
+  }
+}
+
 std::int64_t mono_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -273,9 +283,17 @@ bool DdsPort::open(const DdsPortConfig& cfg, std::string* error) {
     }
     if (mono_ns() > deadline) {
       if (error != nullptr) {
-        *error = "no acs_task answered on DDS domain " + std::to_string(cfg.domain_id) + " within " +
-                 std::to_string(cfg.connect_timeout_s) + " s (is it running with the same "
-                 "CYCLONEDDS_URI and --domain?)";
+        std::uint32_t policy = 0;
+        if (io_.input_incompatible(policy) > 0) {
+          *error = "acs_task on DDS domain " + std::to_string(cfg.domain_id) +
+                   " offers TorqueCommands with a QoS incompatible with this reader's (policy " +
+                   qos_policy_name(policy) + "): the two sides' [dds] settings differ "
+                   "(deadline_s, reliability, shared_memory / --shared-memory)";
+        } else {
+          *error = "no acs_task answered on DDS domain " + std::to_string(cfg.domain_id) +
+                   " within " + std::to_string(cfg.connect_timeout_s) +
+                   " s (is it running with the same CYCLONEDDS_URI and --domain?)";
+        }
       }
       return false;
     }
