@@ -114,7 +114,8 @@ DOMAIN_BASE=$base "$root/tests/bench/loopback_bench.sh" "$bin" 1500 "$raw/loopba
 # each unloaded and with the other core busy ---
 # normal: realtime_priority = 0, mlockall = false (SCHED_OTHER, memory not locked).
 # flight: realtime_priority = RT_PRIORITY (default 80, SCHED_FIFO) and mlockall = true, as a
-# board runs it (operations.md); in effect only where permitted (root, or RLIMIT_RTPRIO and
+# board runs it (operations.md), with the packaged unit's 1 MiB thread stacks (LimitSTACK=1M);
+# in effect only where permitted (root, or RLIMIT_RTPRIO and
 # RLIMIT_MEMLOCK): the task's scheduling policy and locked memory are read back and recorded.
 # Before each case machine_state (above) waits for the load to settle and records it.
 rt_priority=${RT_PRIORITY:-80}
@@ -137,8 +138,11 @@ fi
 realtime() {  # label config(normal|flight) domain load(0|1)
   local label=$1 cfgname=$2 domain=$3 load=$4 loadpid=""
   machine_state "$raw/rt.$label.before.json"
-  "${pin_task[@]}" "$bin/src/task/acs_task" --config "$raw/acs-100hz-$cfgname.toml" --domain "$domain" \
-    >"$raw/rt.$label.task.log" 2>&1 &
+  # flight: also the packaged unit's LimitSTACK=1M (thread stacks, which mlockall makes resident)
+  local wrap=()
+  if [ "$cfgname" = flight ]; then wrap=(bash -c 'ulimit -s 1024 && exec "$@"' stack-1MiB); fi
+  "${pin_task[@]}" "${wrap[@]}" "$bin/src/task/acs_task" --config "$raw/acs-100hz-$cfgname.toml" \
+    --domain "$domain" >"$raw/rt.$label.task.log" 2>&1 &
   local tpid=$!
   pids+=("$tpid")
   if [ "$load" = 1 ]; then  # a bounded busy loop on the other core, stopped below
@@ -269,6 +273,7 @@ res["realtime_100hz"] = rt
 pl = open(os.path.join(raw, "probe.log")).read()
 m = re.search(r"alloc_probe: allocations=(\d+) project=(\d+) cyclone=(\d+)", pl)
 res["memory"] = {"rss_kib_after_start": rt["normal.unloaded"]["rss_kib_after_start"],
+                 "rss_kib_after_start_flight": rt["flight.unloaded"]["rss_kib_after_start"],
                  "heap_after_init_bytes": rt["normal.unloaded"]["heap_after_init_bytes"],
                  "control_thread_allocations_after_warmup": int(m.group(1)) if m else None,
                  "of_which_project": int(m.group(2)) if m else None,
@@ -314,7 +319,7 @@ for label, v in rt.items():
           f"({v['ticks']} ticks, slips {v['cycle_slips']}; {v['sched_policy']}, VmLck {v['vmlck_kib']} KiB; "
           f"load avg before {b['load_avg_1min']:.2f}, busy {100 * b['busy_fraction_5s']:.0f} %){note}")
 mm = res["memory"]
-print(f"memory: RSS after start {mm['rss_kib_after_start']} KiB, heap in use after init {mm['heap_after_init_bytes']} B, "
+print(f"memory: RSS after start {mm['rss_kib_after_start']} KiB (flight configuration, locked: {mm['rss_kib_after_start_flight']} KiB), heap in use after init {mm['heap_after_init_bytes']} B, "
       f"control-thread allocations after warm-up {mm['control_thread_allocations_after_warmup']} "
       f"(project {mm['of_which_project']}, Cyclone {mm['of_which_cyclone']})")
 core_quiet = res["machine_before_core"]["comparable"]
