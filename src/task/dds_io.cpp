@@ -250,14 +250,19 @@ bool DdsIo::open(Role role, std::uint32_t domain_id, const DdsConfig& cfg, char*
                        DDS_MSECS(100));
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(cfg.history_depth));
   dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
-  // Cyclone hands a topic to iceoryx only with an infinite deadline (and KEEP_LAST,
-  // VOLATILE or TRANSIENT_LOCAL, automatic liveliness, one plain partition).
-  dds_qset_deadline(qos, cfg.shared_memory ? DDS_INFINITY : seconds_to_duration(cfg.deadline_s));
+  dds_qset_deadline(qos, seconds_to_duration(cfg.deadline_s));
   dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, seconds_to_duration(cfg.liveliness_lease_s));
   // Health and commands keep a few samples so that none is overwritten between takes.
   dds_qos_t* qos_deep = dds_create_qos();
   dds_copy_qos(qos_deep, qos);
   dds_qset_history(qos_deep, DDS_HISTORY_KEEP_LAST, 8);
+  // [dds] shared_memory: Cyclone hands a topic to iceoryx only with an infinite deadline (and
+  // KEEP_LAST, VOLATILE or TRANSIENT_LOCAL, automatic liveliness, one plain partition). Only
+  // the samples and torques (`qos`) lose theirs: commands, health and events keep the
+  // configured QoS and stay on the network, so a console matches whatever the task's setting.
+  if (cfg.shared_memory) {
+    dds_qset_deadline(qos, DDS_INFINITY);
+  }
   // Health: TRANSIENT_LOCAL, so a reader that joins late (a console, a restarted simulator)
   // gets the newest snapshot at once; the writer keeps that one only (depth 1), readers 8.
   dds_qos_t* qos_health_w = dds_create_qos();

@@ -167,7 +167,7 @@ add_test(NAME AcsTaskCli.DomainAccepted
 set_tests_properties(AcsTaskCli.DomainAccepted PROPERTIES LABELS unit)
 
 # acs_ctl against a running acs_task (issue 14 items 5 and 6): commands and their
-# acknowledgements, health and events for a late console, bad input, no task. Domains 70..73.
+# acknowledgements, health and events for a late console, bad input, no task. Domains 70..73 and 77.
 acs_add_gtest(test_ctl
   SOURCES test_ctl.cpp ../support/process.cpp
   LIBS nlohmann_json::nlohmann_json LABELS integration)

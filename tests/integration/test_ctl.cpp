@@ -249,6 +249,22 @@ TEST(Ctl, CommandsAreAcknowledgedAcceptedOrRefusedAndEventsReachALateConsole) {
   EXPECT_NE(log.find("<5>acs_task: event"), std::string::npos) << log;  // NO_SAMPLES_YET, TASK_STOPPING
 }
 
+// A task flying its samples and torques over shared memory ([dds] shared_memory: no deadline
+// QoS on those two) still answers a console that knows nothing of it: commands, health and
+// events keep their QoS. Domain 77.
+TEST(Ctl, AConsoleMatchesATaskOnSharedMemory) {
+  const fs::path d = fresh_dir("ctl_shared_memory");
+  TaskOnDomain task(d, 77, {"--shared-memory"});
+  const Result h = ctl(d, with(base(77), {"health"}));
+  EXPECT_EQ(h.code, 0) << h.out << task.log();
+  EXPECT_NE(h.out.find("mode              SAFE"), std::string::npos) << h.out;
+  const Result safe = ctl(d, with(base(77), {"mode", "safe"}));
+  EXPECT_EQ(safe.code, 0) << safe.out << task.log();
+  const Result ev = ctl(d, with(base(77), {"events"}));
+  EXPECT_EQ(ev.code, 0) << ev.out;
+  EXPECT_NE(ev.out.find("CONFIG_LOADED"), std::string::npos) << ev.out;
+}
+
 TEST(Ctl, FollowPrintsNewEventsAsTheyHappen) {
   const fs::path d = fresh_dir("ctl_follow");
   TaskOnDomain task(d, 73);

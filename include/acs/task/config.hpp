@@ -27,8 +27,8 @@ struct DdsConfig {
   std::uint32_t history_depth = 1;        // KEEP_LAST depth of the readers and writers
   double deadline_s = 1.0;                // offered by writers and requested by readers; >= 3 periods
   double liveliness_lease_s = 2.0;        // automatic liveliness lease; >= 3 control periods
-  // Data topics eligible for Cyclone's shared-memory transport (iceoryx): no deadline QoS on
-  // them (iceoryx carries none). The transport itself is enabled by the Cyclone XML
+  // Samples and torques eligible for Cyclone's shared-memory transport (iceoryx): no deadline
+  // QoS on them (iceoryx carries none); commands, health and events keep theirs. The transport itself is enabled by the Cyclone XML
   // (<SharedMemory><Enable>true</Enable>) and needs the iox-roudi daemon.
   bool shared_memory = false;
 };
