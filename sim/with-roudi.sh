@@ -27,6 +27,11 @@ if [ "${ACS_ROUDI_INNER:-}" != 1 ]; then
   if [ "$(id -u)" -ne 0 ]; then
     ns=(--user --map-root-user "${ns[@]}")
   fi
+  if ! why=$(unshare "${ns[@]}" true 2>&1); then
+    echo "with-roudi: cannot create mount and IPC namespaces (needs root or unprivileged user" \
+      "namespaces): $why" >&2
+    exit 2
+  fi
   rc=0
   ACS_ROUDI_INNER=1 ACS_ROUDI_CWD=$PWD unshare "${ns[@]}" bash "${BASH_SOURCE[0]}" "$@" || rc=$?
   exit "$rc"
