@@ -646,10 +646,14 @@ std::uint32_t DdsIo::output_matched() const noexcept {
 
 std::uint32_t DdsIo::health_matched() const noexcept { return readers_matched(health_writer_); }
 
+dds_entity_t DdsIo::primary_reader() const noexcept {
+  return role_ == Role::kController ? sample_reader_
+         : role_ == Role::kPlant    ? torque_reader_
+                                    : health_reader_;
+}
+
 std::uint32_t DdsIo::input_matched() const noexcept {
-  const dds_entity_t r = role_ == Role::kController ? sample_reader_
-                         : role_ == Role::kPlant    ? torque_reader_
-                                                    : health_reader_;
+  const dds_entity_t r = primary_reader();
   dds_subscription_matched_status_t st;
   if (r <= 0 || dds_get_subscription_matched_status(r, &st) != DDS_RETCODE_OK) {
     return 0;
@@ -658,9 +662,7 @@ std::uint32_t DdsIo::input_matched() const noexcept {
 }
 
 std::uint32_t DdsIo::input_incompatible(std::uint32_t& last_policy_id) const noexcept {
-  const dds_entity_t r = role_ == Role::kController ? sample_reader_
-                         : role_ == Role::kPlant    ? torque_reader_
-                                                    : health_reader_;
+  const dds_entity_t r = primary_reader();
   dds_requested_incompatible_qos_status_t st;
   if (r <= 0 || dds_get_requested_incompatible_qos_status(r, &st) != DDS_RETCODE_OK) {
     return 0;

@@ -103,6 +103,23 @@ TEST(CliLoopback, LockstepTelemetryEqualsInProcess) {
   std::printf("largest telemetry difference, DDS lockstep vs in-process: %.3e\n", worst);
 }
 
+// acs_task with config/acs.toml in lockstep on `domain` (plus `task_extra`), and acs_sim's
+// Example 1 against it (plus `sim_extra`) to its end; returns acs_sim's exit status.
+int lockstep_example1(const fs::path& d, ChildProcess& task, const std::string& domain,
+                      const std::vector<std::string>& task_extra,
+                      const std::vector<std::string>& sim_extra) {
+  std::vector<std::string> targv = {ACS_TASK_EXE, "--config", kSource + "/config/acs.toml",
+                                    "--lockstep", "--domain", domain};
+  targv.insert(targv.end(), task_extra.begin(), task_extra.end());
+  EXPECT_TRUE(task.start(targv, {"CYCLONEDDS_URI=" + kUriValue}, (d / "task.log").string()));
+  std::vector<std::string> sargv = {ACS_SIM_EXE, "--scenario",
+                                    kSource + "/config/scenarios/example1.toml", "--out",
+                                    (d / "dds").string(), "--no-plots", "--quiet",
+                                    "--controller", "dds-lockstep", "--domain", domain};
+  sargv.insert(sargv.end(), sim_extra.begin(), sim_extra.end());
+  return run_to_end(sargv, d / "dds.log", 120.0);
+}
+
 // acs_task --stage-timing and the simulator's round_trip_stages (issue 16 item 3): every cycle
 // is timed once per stage, the quantiles are ordered, and the two sides' spans add up to the
 // round trip the simulator measures on its own clock (a wrong clock or a wrong timestamp
@@ -110,14 +127,7 @@ TEST(CliLoopback, LockstepTelemetryEqualsInProcess) {
 TEST(CliLoopback, StageTimingCoversEveryCycleAndAddsUpToTheRoundTrip) {
   const fs::path d = fresh_dir("cli_stage_timing");
   ChildProcess task;
-  ASSERT_TRUE(task.start({ACS_TASK_EXE, "--config", kSource + "/config/acs.toml", "--lockstep",
-                          "--stage-timing", "--domain", "23"},
-                         {"CYCLONEDDS_URI=" + kUriValue}, (d / "task.log").string()));
-  ASSERT_EQ(run_to_end({ACS_SIM_EXE, "--scenario", kSource + "/config/scenarios/example1.toml",
-                        "--out", (d / "dds").string(), "--no-plots", "--quiet", "--controller",
-                        "dds-lockstep", "--domain", "23", "--duration", "100"},
-                       d / "dds.log", 120.0),
-            0)
+  ASSERT_EQ(lockstep_example1(d, task, "23", {"--stage-timing"}, {"--duration", "100"}), 0)
       << acs::test::read_file((d / "dds.log").string());
   ASSERT_TRUE(task.signal(SIGTERM));
   int code = -1;
@@ -166,14 +176,8 @@ TEST(CliLoopback, StageTimingCoversEveryCycleAndAddsUpToTheRoundTrip) {
 TEST(CliLoopback, MismatchedQosIsNamedBySimulator) {
   const fs::path d = fresh_dir("cli_qos_mismatch");
   ChildProcess task;
-  ASSERT_TRUE(task.start({ACS_TASK_EXE, "--config", kSource + "/config/acs.toml", "--lockstep",
-                          "--shared-memory", "--domain", "24"},
-                         {"CYCLONEDDS_URI=" + kUriValue}, (d / "task.log").string()));
-  EXPECT_EQ(run_to_end({ACS_SIM_EXE, "--scenario", kSource + "/config/scenarios/example1.toml",
-                        "--out", (d / "dds").string(), "--no-plots", "--quiet", "--controller",
-                        "dds-lockstep", "--domain", "24", "--duration", "10",
-                        "--connect-timeout", "3"},
-                       d / "dds.log", 60.0),
+  EXPECT_EQ(lockstep_example1(d, task, "24", {"--shared-memory"},
+                              {"--duration", "10", "--connect-timeout", "3"}),
             1);
   const std::string out = acs::test::read_file((d / "dds.log").string());
   EXPECT_NE(out.find("offers TorqueCommands with a QoS incompatible with this reader's (policy "

@@ -204,6 +204,8 @@ class DdsIo {
   static std::uint8_t classify(Pin& pin, dds_instance_handle_t writer) noexcept;
   static void resolve(Pin& pin) noexcept;
   Pin* pin_of(dds_entity_t reader) noexcept;
+  // The reader of this role's primary input (samples, torques, or health for the operator).
+  dds_entity_t primary_reader() const noexcept;
 
   Role role_ = Role::kController;
   bool secure_ = false;
