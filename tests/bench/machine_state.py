@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
-# How busy the machine is before a timed benchmark case: the 1-minute load average and the
-# share of all cores busy over the next 5 s (/proc/stat), as JSON on stdout, with the verdict
-# "comparable" (load average <= LOAD_MAX and at most 25 % busy).
-#   tests/bench/machine_state.py LOAD_MAX
+# How busy the machine is before a timed benchmark case. Waits up to SETTLE_S for the
+# 1-minute load average to fall to LOAD_MAX, then measures the share of all cores busy over
+# 5 s (/proc/stat) and prints JSON: both figures and the verdict "comparable" (load average
+# <= LOAD_MAX and at most 25 % busy).
+#   tests/bench/machine_state.py LOAD_MAX [SETTLE_S]   (default 90)
 import json
 import os
 import sys
@@ -19,6 +20,10 @@ def cpu_times():
 
 def main():
     load_max = float(sys.argv[1])
+    settle_s = float(sys.argv[2]) if len(sys.argv) > 2 else 90.0
+    end = time.monotonic() + settle_s
+    while os.getloadavg()[0] > load_max and time.monotonic() < end:
+        time.sleep(2)
     t0, idle0 = cpu_times()
     time.sleep(5)
     t1, idle1 = cpu_times()

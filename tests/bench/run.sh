@@ -47,14 +47,7 @@ t_built=$SECONDS
 # average to fall to RT_LOAD_MAX (default 0.5 per core), then record it and the CPU use of 5 s
 # (tests/bench/machine_state.py); a case that starts busier is marked "not comparable".
 load_max=${RT_LOAD_MAX:-$(python3 -c "import os; print(0.5 * os.cpu_count())")}
-machine_state() {  # json-out
-  local end=$((SECONDS + ${RT_SETTLE_S:-90}))
-  while [ $SECONDS -lt $end ] && ! python3 -c "import os, sys; sys.exit(os.getloadavg()[0] > $load_max)"; do
-    sleep 2
-  done
-  python3 "$root/tests/bench/machine_state.py" "$load_max" >"$1"
-}
-machine_state "$raw/core.before.json"
+python3 "$root/tests/bench/machine_state.py" "$load_max" "${RT_SETTLE_S:-90}" >"$raw/core.before.json"
 log "core: Google Benchmark (5 repetitions)"
 "$bin/tests/bench/bench_core" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$raw/bench_core.json" --benchmark_out_format=json >"$raw/bench_core.txt" 2>&1
@@ -111,66 +104,10 @@ DOMAIN_BASE=$base "$root/tests/bench/loopback_bench.sh" "$bin" 1500 "$raw/loopba
   >"$raw/loopback.txt"
 
 # --- real time: wake-up lateness at 100 Hz, normal scheduling and the flight configuration,
-# each unloaded and with the other core busy ---
-# normal: realtime_priority = 0, mlockall = false (SCHED_OTHER, memory not locked).
-# flight: realtime_priority = RT_PRIORITY (default 80, SCHED_FIFO) and mlockall = true, as a
-# board runs it (operations.md), with the packaged unit's 1 MiB thread stacks (LimitSTACK=1M);
-# in effect only where permitted (root, or RLIMIT_RTPRIO and
-# RLIMIT_MEMLOCK): the task's scheduling policy and locked memory are read back and recorded.
-# Before each case machine_state (above) waits for the load to settle and records it.
-rt_priority=${RT_PRIORITY:-80}
-for cfgname in normal flight; do
-  if [ "$cfgname" = normal ]; then prio=0 lock=false; else prio=$rt_priority lock=true; fi
-  sed -e 's/^rate_hz = 10.0 .*/rate_hz = 100.0/' \
-    -e "s/^realtime_priority = 0 .*/realtime_priority = $prio/" \
-    -e "s/^mlockall = true .*/mlockall = $lock/" config/acs.toml >"$raw/acs-100hz-$cfgname.toml"
-  grep -q '^rate_hz = 100.0' "$raw/acs-100hz-$cfgname.toml"
-  grep -q "^realtime_priority = $prio\$" "$raw/acs-100hz-$cfgname.toml"
-  grep -q "^mlockall = $lock\$" "$raw/acs-100hz-$cfgname.toml"
-  sed -e "s|^controller_config = .*|controller_config = \"$raw/acs-100hz-$cfgname.toml\"|" \
-    -e "s/^name = .*/name = \"example1-100hz-$cfgname\"/" config/scenarios/example1.toml \
-    >"$raw/example1-100hz-$cfgname.toml"
-done
-pin_task=() pin_other=()
-if command -v taskset >/dev/null && [ "$(nproc)" -ge 2 ]; then
-  pin_task=(taskset -c 0) pin_other=(taskset -c 1)
-fi
-realtime() {  # label config(normal|flight) domain load(0|1)
-  local label=$1 cfgname=$2 domain=$3 load=$4 loadpid=""
-  machine_state "$raw/rt.$label.before.json"
-  # flight: also the packaged unit's LimitSTACK=1M (thread stacks, which mlockall makes resident)
-  local wrap=()
-  if [ "$cfgname" = flight ]; then wrap=(bash -c 'ulimit -s 1024 && exec "$@"' stack-1MiB); fi
-  "${pin_task[@]}" "${wrap[@]}" "$bin/src/task/acs_task" --config "$raw/acs-100hz-$cfgname.toml" \
-    --domain "$domain" >"$raw/rt.$label.task.log" 2>&1 &
-  local tpid=$!
-  pids+=("$tpid")
-  if [ "$load" = 1 ]; then  # a bounded busy loop on the other core, stopped below
-    "${pin_other[@]}" bash -c "end=\$((SECONDS + $rt_seconds + 15)); while [ \$SECONDS -lt \$end ]; do :; done" &
-    loadpid=$!
-    pids+=("$loadpid")
-  fi
-  sleep 2
-  # The task's own state: resident set, locked memory, scheduling policy of its control
-  # thread (the main thread runs the loop).
-  awk '/^VmRSS/ {print $2}' "/proc/$tpid/status" >"$raw/rt.$label.rss_kib"
-  awk '/^VmLck/ {print $2}' "/proc/$tpid/status" >"$raw/rt.$label.vmlck_kib"
-  awk '{print $41, $18}' "/proc/$tpid/stat" >"$raw/rt.$label.sched"  # policy, priority
-  "${pin_other[@]}" "$bin/sim/app/acs_sim" --scenario "$raw/example1-100hz-$cfgname.toml" \
-    --controller dds-realtime --domain "$domain" --duration "$rt_seconds" \
-    --out "$raw/rt.$label" --quiet --no-plots || true
-  kill -TERM "$tpid"; wait "$tpid" || true
-  if [ -n "$loadpid" ]; then kill -TERM "$loadpid" 2>/dev/null || true; wait "$loadpid" 2>/dev/null || true; fi
-}
-rt_case=0
-for cfgname in normal flight; do
-  for load in 0 1; do
-    label=$cfgname.$([ "$load" = 1 ] && echo loaded || echo unloaded)
-    log "real time: acs_task at 100 Hz for ${rt_seconds} s against acs_sim ($label)"
-    realtime "$label" "$cfgname" $((base + 6 + rt_case)) "$load"
-    rt_case=$((rt_case + 1))
-  done
-done
+# each unloaded and with the other core busy (tests/bench/realtime.sh) ---
+log "real time: acs_task at 100 Hz, four cases of ${rt_seconds} s (tests/bench/realtime.sh)"
+RT_SECONDS=$rt_seconds DOMAIN_BASE=$((base + 6)) "$root/tests/bench/realtime.sh" "$bin" "$raw/rt" \
+  >"$raw/realtime.txt" || log "real time: tests/bench/realtime.sh reported a problem ($raw/realtime.txt)"
 
 # --- memory: heap after init (the task's mallinfo2) and allocations after warm-up (probe) ---
 log "memory: allocation probe on the control thread (lockstep, 300 warm-up cycles)"
@@ -248,27 +185,7 @@ def law(s):
             "late_rms_psi_deg": math.sqrt(sum(p * p for p in late) / len(late)), "late_max_psi_deg": max(late)}
 res["laws"] = {s: law(s) for s in ("example1", "example1-lyapunov", "realistic", "realistic-lyapunov")}
 res["loopback"] = J("loopback.json")
-rt = {}
-for label in ("normal.unloaded", "normal.loaded", "flight.unloaded", "flight.loaded"):
-    text = open(os.path.join(raw, f"rt.{label}.task.log")).read()
-    m = re.search(r"wake-up lateness over (\d+) ticks: p50 (\d+) ns, p99 (\d+) ns, max (\d+) ns", text)
-    h = re.search(r"heap in use \(mallinfo2, all threads\): after init (\d+) bytes, at exit (\d+) bytes", text)
-    s = J(f"rt.{label}/summary.json").get("dds", {})
-    rd = lambda suffix: open(os.path.join(raw, f"rt.{label}.{suffix}")).read().split()
-    policy, prio = (rd("sched") + ["?", "?"])[:2]
-    vmlck = int((rd("vmlck_kib") or ["0"])[0])
-    flight = label.startswith("flight")
-    in_effect = (policy == "1" and vmlck > 0) if flight else policy == "0"  # 1 = SCHED_FIFO
-    before = J(f"rt.{label}.before.json")
-    rt[label] = {"ticks": int(m.group(1)), "p50_us": int(m.group(2)) / 1e3, "p99_us": int(m.group(3)) / 1e3,
-                 "max_us": int(m.group(4)) / 1e3,
-                 "cycle_slips": (s.get("task") or {}).get("cycle_slips"),
-                 "sched_policy": {"0": "SCHED_OTHER", "1": "SCHED_FIFO", "2": "SCHED_RR"}.get(policy, policy),
-                 "kernel_priority": prio, "vmlck_kib": vmlck, "configuration_in_effect": in_effect,
-                 "machine_before": before, "comparable": before["comparable"] and in_effect,
-                 "rss_kib_after_start": int((rd("rss_kib") or ["0"])[0]),
-                 "heap_after_init_bytes": int(h.group(1)) if h else None,
-                 "heap_at_exit_bytes": int(h.group(2)) if h else None}
+rt = J("rt/realtime.json")["cases"]
 res["realtime_100hz"] = rt
 pl = open(os.path.join(raw, "probe.log")).read()
 m = re.search(r"alloc_probe: allocations=(\d+) project=(\d+) cyclone=(\d+)", pl)
