@@ -100,6 +100,7 @@ done
 # --- loopback: lockstep cycles/s and round trip beside raw Cyclone DDS ---
 base=$(( 150 + $$ % 20 ))   # domains base .. base+9, all within 150..199
 log "loopback: acs_task and raw DDS in lockstep (Example 1, 15 001 cycles each)"
+python3 "$root/tests/bench/machine_state.py" "$load_max" "${RT_SETTLE_S:-90}" >"$raw/loopback.before.json"
 DOMAIN_BASE=$base "$root/tests/bench/loopback_bench.sh" "$bin" 1500 "$raw/loopback.json" \
   >"$raw/loopback.txt"
 
@@ -185,6 +186,7 @@ def law(s):
             "late_rms_psi_deg": math.sqrt(sum(p * p for p in late) / len(late)), "late_max_psi_deg": max(late)}
 res["laws"] = {s: law(s) for s in ("example1", "example1-lyapunov", "realistic", "realistic-lyapunov")}
 res["loopback"] = J("loopback.json")
+res["machine_before_loopback"] = J("loopback.before.json")
 rt = J("rt/realtime.json")["cases"]
 res["realtime_100hz"] = rt
 pl = open(os.path.join(raw, "probe.log")).read()
@@ -240,6 +242,8 @@ print(f"memory: RSS after start {mm['rss_kib_after_start']} KiB (flight configur
       f"control-thread allocations after warm-up {mm['control_thread_allocations_after_warmup']} "
       f"(project {mm['of_which_project']}, Cyclone {mm['of_which_cyclone']})")
 core_quiet = res["machine_before_core"]["comparable"]
+# A busy machine makes the round trip faster here (its cores never idle): not comparable.
+loop_quiet = res["machine_before_loopback"]["comparable"]
 fl_u, fl_l = rt["flight.unloaded"], rt["flight.loaded"]
 best_cps = max(lb[k]["cycles_per_s"] for k in ("task_udp", "task_shm") if k in lb)
 # (aim, met, measured, comparable): a figure taken on a busy machine, or with the flight
@@ -256,8 +260,8 @@ aims = [
      f"{r['speedup_warm']:.0f}x", core_quiet),
     ("lockstep loopback >= 15 000 cycles/s (the faster transport)", best_cps >= 15000,
      f"{best_cps:.0f} (UDP {lb['acs_task_cycles_per_s']:.0f}" +
-     (f", shared memory {lb['task_shm']['cycles_per_s']:.0f})" if "task_shm" in lb else ")"), True),
-    ("lockstep round trip p50 within 1.1x raw DDS (UDP)", lb["ratio_p50"] <= 1.1, f"{lb['ratio_p50']:.2f}x", True),
+     (f", shared memory {lb['task_shm']['cycles_per_s']:.0f})" if "task_shm" in lb else ")"), loop_quiet),
+    ("lockstep round trip p50 within 1.1x raw DDS (UDP)", lb["ratio_p50"] <= 1.1, f"{lb['ratio_p50']:.2f}x", loop_quiet),
     ("p99 wake-up lateness <= 200 us unloaded, flight configuration", fl_u["p99_us"] <= 200.0,
      f"{fl_u['p99_us']:.0f} us (normal scheduling {rt['normal.unloaded']['p99_us']:.0f} us)", fl_u["comparable"]),
     ("p99 wake-up lateness <= 1 ms, other core loaded, flight configuration", fl_l["p99_us"] <= 1000.0,
